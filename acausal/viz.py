@@ -72,9 +72,7 @@ def _import_viser():
     try:
         import viser  # noqa: F401
     except ImportError as e:  # pragma: no cover - depends on the environment
-        raise ImportError(
-            "acausal.viz needs the 'viser' package: pip install acausal[viz]"
-        ) from e
+        raise ImportError("acausal.viz needs the 'viser' package: pip install acausal[viz]") from e
     return viser
 
 
@@ -189,8 +187,7 @@ def _check_visual(v: Visual, i: int) -> None:
         faces = np.asarray(v.mesh[1])
         if vert.ndim != 2 or vert.shape[1] != 3 or faces.ndim != 2 or faces.shape[1] != 3:
             raise VizError(
-                f"{lab}: mesh vertices must be Nx3 and faces Mx3, got "
-                f"{vert.shape} and {faces.shape}"
+                f"{lab}: mesh vertices must be Nx3 and faces Mx3, got {vert.shape} and {faces.shape}"
             )
         if faces.size and (faces.min() < 0 or faces.max() >= len(vert)):
             raise VizError(f"{lab}: mesh faces index vertices that do not exist")
@@ -256,9 +253,7 @@ def _track(res, v: Visual, i: int, n: int) -> _Track:
     if v.color_signal is not None:
         s = _lookup(res, v.color_signal, n)
         if s is None:
-            raise VizError(
-                f"{lab}: color_signal {v.color_signal!r} is not a variable of the result"
-            )
+            raise VizError(f"{lab}: color_signal {v.color_signal!r} is not a variable of the result")
         if v.color_range is not None:
             lo, hi = (float(x) for x in v.color_range)
         else:
@@ -271,9 +266,7 @@ def _track(res, v: Visual, i: int, n: int) -> _Track:
     if v.scale_signal is not None:
         h = _lookup(res, v.scale_signal, n)
         if h is None:
-            raise VizError(
-                f"{lab}: scale_signal {v.scale_signal!r} is not a variable of the result"
-            )
+            raise VizError(f"{lab}: scale_signal {v.scale_signal!r} is not a variable of the result")
         height = np.maximum(np.nan_to_num(h, nan=1e-6), 1e-6)
     return _Track(pos, wxyz, rgb, height)
 
@@ -320,9 +313,7 @@ class Scene:
             if v.kind == "box":
                 h = sc.add_box(node, color=color, dimensions=tuple(float(s) for s in v.size))
             elif v.kind == "cylinder":
-                h = sc.add_cylinder(
-                    node, radius=float(v.size[0]), height=float(v.size[1]), color=color
-                )
+                h = sc.add_cylinder(node, radius=float(v.size[0]), height=float(v.size[1]), color=color)
             elif v.kind == "sphere":
                 h = sc.add_icosphere(node, radius=float(v.size[0]), color=color)
             else:
@@ -604,6 +595,7 @@ def serve(
                         ),
                         title=s,
                         scales={"x": uplot.Scale(time=False, auto=True), "y": uplot.Scale(auto=True)},
+                        axes=(uplot.Axis(label="t (s)"), uplot.Axis(size=72)),
                         legend=uplot.Legend(show=False),
                         aspect=1.6,
                     )

@@ -1,0 +1,113 @@
+"""Result: every variable of a run by dotted name, with export and plotting."""
+
+from __future__ import annotations
+
+import csv
+import io
+from pathlib import Path
+
+import numpy as np
+
+from .codegen import atomic_write
+from .declare import ModelError
+
+
+class Result:
+    """Time series of a simulation. ``res.t``; ``res['mass.s']``; ``res.names``."""
+
+    def __init__(self, t, data: dict, units=None, events=(), model_name=""):
+        self.t = np.asarray(t)
+        self._data = data
+        self.units = units or {}
+        self.events = list(events)
+        self.model_name = model_name
+
+    @classmethod
+    def from_run(cls, model, t, x, p, ins, events, z_guess):
+        n = len(t)
+        obs = np.empty((n, len(model.observed_names)))
+        z = np.array(z_guess, dtype=float)
+        zs = np.empty((n, model.nz))
+        for k in range(n):
+            u = ins(t[k])
+            z = model.solve_z(t[k], x[k], p[k], u, z)
+            zs[k] = z
+            obs[k] = model.fns["observed"](t[k], x[k], z, p[k], u, np.empty(obs.shape[1]))
+        data = {name: obs[:, i] for i, name in enumerate(model.observed_names)}
+        for i, name in enumerate(model.state_names):
+            data[name] = x[:, i]
+        for i, name in enumerate(model.z_names):
+            data[name] = zs[:, i]
+        for name in model.input_names:
+            vals = np.array([ins(tk)[ins.names.index(name)] for tk in t]) if n else np.zeros(0)
+            data[name] = vals
+        units = {k: v.unit for k, v in model.flat.variables.items()}
+        return cls(t, data, units, events, model.name)
+
+    @property
+    def names(self):
+        return sorted(self._data)
+
+    def __contains__(self, name):
+        return name in self._data
+
+    def __getitem__(self, name):
+        if name in self._data:
+            return self._data[name]
+        vec = [k for k in self._data if k.startswith(name + "[")]
+        if vec:
+            vec.sort(key=lambda k: int(k[len(name) + 1:-1]))
+            return np.column_stack([self._data[k] for k in vec])
+        import difflib
+        close = difflib.get_close_matches(name, list(self._data), n=3)
+        hint = f" Did you mean {', '.join(repr(c) for c in close)}?" if close else ""
+        raise KeyError(f"result of '{self.model_name}' has no variable '{name}'.{hint}")
+
+    def at(self, name, t):
+        """Value of a variable at time t (linear interpolation)."""
+        return float(np.interp(t, self.t, self[name]))
+
+    def to_csv(self, path, names=None):
+        names = list(names or self.names)
+        buf = io.StringIO()
+        w = csv.writer(buf)
+        w.writerow(["time"] + names)
+        cols = [self[n] for n in names]
+        for k in range(len(self.t)):
+            w.writerow([repr(float(self.t[k]))] + [repr(float(c[k])) for c in cols])
+        atomic_write(Path(path), buf.getvalue().encode())
+        return Path(path)
+
+    def to_npz(self, path):
+        buf = io.BytesIO()
+        np.savez(buf, time=self.t, **{n: self._data[n] for n in self.names})
+        atomic_write(Path(path), buf.getvalue())
+        return Path(path)
+
+    def plot(self, *names, ax=None, path=None):
+        """Plot variables against time (matplotlib, the 'plot' extra); save to ``path`` if given."""
+        try:
+            import matplotlib
+            if path is not None:
+                matplotlib.use("Agg")
+            import matplotlib.pyplot as plt
+        except ImportError as exc:
+            raise ImportError("plotting needs matplotlib: pip install 'acausal[plot]'") from exc
+        if not names:
+            raise ModelError("Result.plot: name at least one variable")
+        if ax is None:
+            fig, ax = plt.subplots(figsize=(8, 4))
+        else:
+            fig = ax.figure
+        for n in names:
+            unit = self.units.get(n, "")
+            ax.plot(self.t, self[n], label=f"{n} [{unit}]" if unit else n)
+        ax.set_xlabel("time [s]")
+        ax.legend()
+        ax.grid(True, alpha=0.3)
+        if path is not None:
+            buf = io.BytesIO()
+            fig.savefig(buf, format=Path(path).suffix.lstrip(".") or "png", dpi=110, bbox_inches="tight")
+            atomic_write(Path(path), buf.getvalue())
+            plt.close(fig)
+        return ax

@@ -1,0 +1,1 @@
+"""Graph algorithms on the equation/variable incidence structure (networkx and union-find)."""

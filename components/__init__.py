@@ -1,0 +1,1 @@
+"""Reusable physical components built on acausal, one module per domain."""
