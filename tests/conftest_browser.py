@@ -58,7 +58,9 @@ class Chromium:
             f"--window-size={width},{height}",
             "about:blank",
         ]
-        self.proc = subprocess.Popen(args, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=self._log)
+        self.proc = subprocess.Popen(
+            args, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=self._log
+        )
         self.ws = None
         try:
             port_file = os.path.join(self.dir, "DevToolsActivePort")
@@ -132,7 +134,9 @@ class Chromium:
         self.cmd("Page.navigate", url=url)
 
     def eval(self, expr: str, timeout: float = 30.0):
-        r = self.cmd("Runtime.evaluate", timeout=timeout, expression=expr, returnByValue=True, awaitPromise=True)
+        r = self.cmd(
+            "Runtime.evaluate", timeout=timeout, expression=expr, returnByValue=True, awaitPromise=True
+        )
         if "exceptionDetails" in r:
             raise RuntimeError(f"JS error in {expr!r}: {r['exceptionDetails']}")
         return r.get("result", {}).get("value")
@@ -159,6 +163,16 @@ class Chromium:
             " if (!e) return null; const r = e.getBoundingClientRect();"
             " return r.width > 0 ? [r.x, r.y, r.width, r.height] : null; })()"
         )
+
+    def click_text(self, selector: str, text: str) -> None:
+        """Click the middle of the first element matching selector whose text is `text`."""
+        x, y, w, h = self.wait_for(
+            f"(() => {{ const e = [...document.querySelectorAll({json.dumps(selector)})]"
+            f".find(e => e.innerText.trim() === {json.dumps(text)});"
+            " if (!e) return null; const r = e.getBoundingClientRect();"
+            " return r.width > 0 ? [r.x, r.y, r.width, r.height] : null; })()"
+        )
+        self.click(x + w / 2, y + h / 2)
 
     def hide_notifications(self) -> None:
         """Hide Mantine toasts (e.g. viser's 'Software WebGL rendering detected')."""

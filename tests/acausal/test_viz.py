@@ -5,7 +5,6 @@ that the live server and the standalone html really draw the scene."""
 from __future__ import annotations
 
 import importlib.util
-import os
 import subprocess
 import sys
 import time
@@ -137,7 +136,10 @@ def test_update_sets_pose_colour_height(server):
     "visual, message",
     [
         (Visual("box", "bodyy", size=(1, 1, 1), name="chassis"), r"chassis.*bodyy\.r\[0\.\.2\].*offset"),
-        (Visual("box", "body", size=(1, 1, 1), color_signal="nope.p", name="bag"), r"bag.*color_signal 'nope\.p'"),
+        (
+            Visual("box", "body", size=(1, 1, 1), color_signal="nope.p", name="bag"),
+            r"bag.*color_signal 'nope\.p'",
+        ),
         (Visual("cylinder", "body", size=(0.1, 0.2), scale_signal="spring.x"), r"scale_signal 'spring\.x'"),
         (Visual("box", "body", size=(1, 1)), r"box needs size=\(lx, ly, lz\)"),
         (Visual("cone", "body", size=(1,)), r"kind must be one of"),
@@ -224,8 +226,7 @@ def test_serve_renders_in_chromium(tmp_path):
     server = viz.serve(res, box_visuals(), signals=["spring.p"], block=False)
     try:
         port = server.get_port()
-        assert port and port != 8080 or True
-        with browser.Chromium() as chrome:
+        with browser.Chromium(width=1280, height=720) as chrome:
             chrome.navigate(f"http://127.0.0.1:{port}/")
             region = canvas_region(chrome)
             chrome.hide_notifications()
@@ -238,7 +239,15 @@ def test_serve_renders_in_chromium(tmp_path):
             sx, sy, sw, sh = chrome.rect(".mantine-Slider-root")
             chrome.click(sx + sw - 1, sy + sh / 2)
             img2, (cx1, cy1, n1) = wait_for_box(chrome, region, pred=lambda c: c[0] > cx0 + 80)
-            assert server._acausal_player.k == len(res.t) - 1
+            player = server._acausal_player
+            assert player.k == len(res.t) - 1
+            # Play (from the end it starts over): the server animates the box back from x = 0.
+            chrome.click_text("button", "Play")
+            end = time.monotonic() + 10
+            while not (player.playing and 0 < player.k < len(res.t) - 1) and time.monotonic() < end:
+                time.sleep(0.05)
+            assert player.playing and 0 < player.k < len(res.t) - 1
+            wait_for_box(chrome, region, pred=lambda c: c[0] < cx1 - 40)
             chrome.screenshot(str(tmp_path / "serve.png"))
     finally:
         server.stop()
@@ -254,21 +263,26 @@ def test_recorded_html_plays_from_file(tmp_path):
     with browser.Chromium() as chrome:
         chrome.navigate(html.as_uri())
         # The playback bar appears once the embedded recording is decoded.
-        sx, sy, sw, sh = chrome.rect(".mantine-Slider-root")
+        chrome.rect(".mantine-Slider-root")
         region = canvas_region(chrome)
         chrome.hide_notifications()
 
-        def seek(fraction):
-            # Clicking the playback slider seeks there and pauses playback.
-            chrome.click(sx + fraction * sw, sy + sh / 2)
-            time.sleep(0.3)
-            shown = float(chrome.eval("document.querySelector('.mantine-NumberInput-input, input').value"))
+        def seek(fraction, want):
+            # Clicking the playback slider seeks there and pauses playback.  The
+            # first click can land while the bar is still laying out: retry.
+            for _ in range(5):
+                sx, sy, sw, sh = chrome.rect(".mantine-Slider-root")
+                chrome.click(sx + fraction * sw, sy + sh / 2)
+                time.sleep(0.4)
+                shown = float(chrome.eval("document.querySelector('input').value"))
+                if abs(shown - want) < 0.1:
+                    break
             return shown
 
-        t_a = seek(0.1)
+        t_a = seek(0.1, 0.2)
         time.sleep(1.0)
         img_a, (xa, ya, na) = wait_for_box(chrome, region)
-        t_b = seek(0.9)
+        t_b = seek(0.9, 1.8)
         time.sleep(1.0)
         img_b, (xb, yb, nb) = wait_for_box(chrome, region)
         chrome.screenshot(str(tmp_path / "late.png"))
