@@ -41,17 +41,17 @@ class Mode:
 
 def _operating_point(model, t, x, params, start, inputs):
     p = np.concatenate([model.parameter_vector(params), np.zeros(model.n_modes)])
-    x0, z0 = model.start_vector(start)
+    ins = InputSet(model, inputs)
+    u = ins(t)
+    from .simulate import initial_state
+    x0, z = initial_state(model, t, p, u, start)
     if x is not None:
+        if isinstance(x, dict):
+            x = [x.get(n, x0[i]) for i, n in enumerate(model.state_names)]
         x0 = np.asarray(x, dtype=float)
         if x0.shape != (model.n_states,):
             raise ModelError(f"linearize: x needs {model.n_states} values ({', '.join(model.state_names)})")
-    ins = InputSet(model, inputs)
-    u = ins(t)
-    from .simulate import _init_modes
-    z = model.solve_z(t, x0, p, u, z0)
-    _init_modes(model, p, len(p) - model.n_modes, t, x0, z, u)
-    z = model.solve_z(t, x0, p, u, z)
+        z = model.solve_z(t, x0, p, u, z)
     return p, x0, z, u, ins
 
 

@@ -151,7 +151,7 @@ def flat_hash(flat, options) -> str:
     h.update(f"acausal-codegen-{GENERATOR_VERSION}\n".encode())
     h.update(repr(sorted(options.items())).encode())
     for n, v in flat.variables.items():
-        h.update(f"v {n} {v.kind} {v.fixed}\n".encode())
+        h.update(f"v {n} {v.kind} {v.fixed} {v.given}\n".encode())
     for n in flat.parameters:
         h.update(f"p {n}\n".encode())
     for n in flat.inputs:

@@ -266,6 +266,14 @@ class _StructSystem:
         self.der_eq[e] = len(self.equations) - 1
         return self.der_eq[e]
 
+    def keeps_state(self, v):
+        """True when v is the derivative of a variable whose start value the user gave."""
+        base, order = self.b.ders.base.get(self.variables[v], (None, 0))
+        if base is None or order != 1:
+            return False
+        info = self.b.flat.variables.get(base.name)
+        return bool(info is not None and info.given)
+
     def class_of(self, v):
         base, _ = self.b.ders.base.get(self.variables[v], (self.variables[v], 0))
         return self.index.get(base, v)

@@ -28,6 +28,7 @@ class VarInfo:
     unit: str
     doc: str
     owner: str           # dotted path of the owning component ('' = root)
+    given: bool = False  # start set by a modifier or fixed: initialization should honour it
 
 
 @dataclass
@@ -169,8 +170,10 @@ def flatten(root: Component) -> FlatModel:
             else:
                 vals = decl.value_of(node.value(key), what)
                 for n, v in zip(names, vals):
-                    flat.variables[n] = VarInfo(n, decl.kind, _number(v, what), node.is_fixed(key),
-                                                decl.nominal, decl.unit, decl.doc, owner.path)
+                    fixed = node.is_fixed(key)
+                    flat.variables[n] = VarInfo(n, decl.kind, _number(v, what), fixed,
+                                                decl.nominal, decl.unit, decl.doc, owner.path,
+                                                given=fixed or key in node._values)
                     if decl.kind == "input":
                         input_owner_depth[n] = node.path.count(".") if node.path else -1
         if isinstance(node, Component):

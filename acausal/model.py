@@ -123,21 +123,65 @@ class CompiledModel:
         return {n: i for i, n in enumerate(self.parameter_names)}
 
     def start_vector(self, start=None):
-        """States' start values (model defaults, overridden by ``start``) and z guesses."""
+        """States' start values (model defaults, overridden by ``start``), z guesses, and the targets:
+        given start values of variables that are not states, which initialization must meet."""
         x = np.array([self._default_start(n) for n in self.state_names], dtype=float)
         z = np.array([self._default_start(n) for n in self.z_names], dtype=float)
+        states, zs = set(self.state_names), set(self.z_names)
+        given_states = {n for n in self.state_names if n in self.flat.variables and self.flat.variables[n].given}
+        targets = {n: float(v.start) for n, v in self.flat.variables.items()
+                   if v.given and n not in states and n in self._obs_index}
         for name, value in (start or {}).items():
-            if name in self.state_names:
+            if name in states:
                 x[self.state_names.index(name)] = float(value)
-            elif name in self.z_names:
-                z[self.z_names.index(name)] = float(value)
-            elif name in self.flat.variables or name in self._obs_index:
-                raise ModelError(
-                    f"start value for '{name}' cannot be imposed: in the compiled model it is computed from "
-                    f"the states ({', '.join(self.state_names) or 'none'}); give start values for states")
+                given_states.add(name)
+            elif name in self._obs_index or name in zs:
+                targets[name] = float(value)
+                if name in zs:
+                    z[self.z_names.index(name)] = float(value)
             else:
-                raise ModelError(_unknown_name("variable", name, self.state_names + self.z_names, self.name))
-        return x, z
+                raise ModelError(_unknown_name("variable", name, self.state_names + self.observed_names,
+                                               self.name))
+        return x, z, targets, given_states
+
+    def initial_values(self, t, p, u, start=None):
+        """Consistent initial states and iteration variables.
+
+        States start at their start values; if start values were given for variables the compiled
+        model computes (e.g. a position that index reduction made dependent), the states without a
+        given start are adjusted, by least squares, until those variables take the given values.
+        """
+        x, z, targets, given_states = self.start_vector(start)
+        z = self.solve_z(t, x, p, u, z)
+        names = [n for n in targets if abs(self._observed_value(n, t, x, z, p, u) - targets[n])
+                 > 1e-12 * (1 + abs(targets[n]))]
+        if not names:
+            return x, z
+        free = [i for i, n in enumerate(self.state_names) if n not in given_states]
+        if not free:
+            raise ModelError(f"start values of {', '.join(names)} conflict with the states' start values "
+                             f"({', '.join(self.state_names)}), and no state is free to adjust")
+        from scipy.optimize import least_squares
+        zc = [z]
+
+        def resid(xf):
+            xx = x.copy()
+            xx[free] = xf
+            zc[0] = self.solve_z(t, xx, p, u, zc[0])
+            return np.array([self._observed_value(n, t, xx, zc[0], p, u) - targets[n] for n in names])
+
+        sol = least_squares(resid, x[free], xtol=1e-14, ftol=1e-14, gtol=1e-14)
+        scale = 1e-8 * (1 + max(abs(targets[n]) for n in names))
+        if np.max(np.abs(sol.fun)) > scale:
+            bad = ", ".join(f"{n} (wanted {targets[n]:.6g}, got {targets[n] + r:.6g})"
+                            for n, r in zip(names, sol.fun) if abs(r) > scale)
+            raise ModelError(f"inconsistent start values: {bad}; the model's constraints do not allow them "
+                             f"together with the other start values")
+        x[free] = sol.x
+        return x, self.solve_z(t, x, p, u, zc[0])
+
+    def _observed_value(self, name, t, x, z, p, u):
+        return float(self.observe(t, x, z, p, u)[self._obs_index[name]])
 
     def _default_start(self, name):
         info = self.flat.variables.get(name)

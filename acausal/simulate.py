@@ -55,7 +55,6 @@ def simulate(model, t_end, *, t0=0.0, params=None, start=None, inputs=None, meth
     if not t_end > t0:
         raise SimulationError(f"t_end ({t_end}) must be greater than t0 ({t0})")
     p = np.concatenate([model.parameter_vector(params), np.zeros(model.n_modes)])
-    x, z = model.start_vector(start)
     ins = InputSet(model, inputs)
     if t_eval is None:
         if interval is not None:
@@ -66,12 +65,10 @@ def simulate(model, t_end, *, t0=0.0, params=None, start=None, inputs=None, meth
     t_eval = np.asarray(t_eval, dtype=float)
     if np.any(np.diff(t_eval) < 0) or t_eval[0] < t0 - 1e-12 or t_eval[-1] > t_end + 1e-12:
         raise SimulationError("t_eval must be increasing and inside [t0, t_end]")
-    state = _Runtime(model, p, ins, z)
     n_params = len(p) - model.n_modes
     u0 = ins(t0)
-    z = state.z = model.solve_z(t0, x, p, u0, z)
-    _init_modes(model, p, n_params, t0, x, z, u0)
-    state.z = model.solve_z(t0, x, p, u0, z)
+    x, z = initial_state(model, t0, p, u0, start)
+    state = _Runtime(model, p, ins, z)
     out_t, out_x, out_p = [], [], []
     k_eval = 0
     while k_eval < len(t_eval) and t_eval[k_eval] <= t0:
@@ -213,6 +210,19 @@ class _Runtime:
         u = self.ins(t)
         z = self.m.solve_z(t, x, self.p, u, self.z)
         return self.m.fns["when_conditions"](t, x, z, self.p, u, np.empty(len(self.wc_buf)))
+
+
+def initial_state(model, t, p, u, start):
+    """Consistent initial states, iteration variables and event modes (modes set in p in place)."""
+    n_params = len(p) - model.n_modes
+    x, z = model.initial_values(t, p, u, start)
+    for _ in range(3):
+        before = p[n_params:].copy()
+        _init_modes(model, p, n_params, t, x, z, u)
+        if np.array_equal(before, p[n_params:]):
+            break
+        x, z = model.initial_values(t, p, u, start)
+    return x, z
 
 
 def _init_modes(model, p, n_params, t, x, z, u):

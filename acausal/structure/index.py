@@ -96,7 +96,8 @@ def _select_columns(system, rows, cols, jacobian_at_start):
         raise ModelError("structurally singular constraint set during state selection: "
                          + "; ".join(system.origin(e) for e in rows))
     order = np.array([system.order(v) for v in cols], dtype=float)
-    weight = 10.0 ** order
+    # prefer higher derivatives as dummies, and keep variables with a given start value as states
+    weight = 10.0 ** order * np.array([1e-3 if system.keeps_state(v) else 1.0 for v in cols])
     try:
         jac = np.asarray(jacobian_at_start(rows, cols), dtype=float)
         if not np.all(np.isfinite(jac)):
