@@ -38,8 +38,11 @@ def balance_error(flat, sysm, n_unknown):
     inc = [{col[v] for v in vs if v in col} for vs in sysm.incidence]
     var_of_eq, eq_of_var = maximum_matching(inc, len(highest))
     (oe, ov), (ue, uv) = dulmage_mendelsohn(inc, len(highest), var_of_eq, eq_of_var)
-    lines = [f"model '{flat.name}' is not balanced: {n_eq} equations for {n_unknown} unknowns "
-             f"({'too many equations' if n_eq > n_unknown else 'too few equations'})."]
+    n_eq_all = len(flat.equations)
+    n_var_all = len(flat.variables) - len(flat.inputs)
+    lines = [f"model '{flat.name}' is not balanced: {n_eq_all} equations for {n_var_all} unknowns "
+             f"({'too many equations' if n_eq > n_unknown else 'too few equations'}; after eliminating "
+             f"aliases {n_eq} equations for {n_unknown} unknowns)."]
     if n_eq > n_unknown and oe:
         comps = Counter(_component_of_origin(sysm.origins[e]) for e in oe)
         lines.append("Over-determined part, equations from: " + _names(f"{c} ({k})" for c, k in comps.items()))
@@ -62,7 +65,9 @@ def singular_error(sysm, inc, var_syms, var_of_eq, eq_of_var):
              "cannot determine the unknowns they contain."]
     if oe:
         lines.append("These equations compete for too few unknowns: " + _names(sysm.origins[e] for e in oe))
-        lines.append("  ... which only involve: " + _names(var_syms[j].name for j in ov))
+        involved = [var_syms[j].name for j in ov]
+        lines.append("  ... which only involve: " + (_names(involved) if involved else
+                     "no unknowns: their variables were already fixed by other equations (e.g. x = const)"))
     if uv:
         lines.append("These unknowns are not determined by any equation: " + _names(var_syms[j].name for j in uv))
     lines.append("Typical causes: two equations stating the same relation, a variable that no equation "
