@@ -389,7 +389,7 @@ def _solve_blocks(flat, b, sysm, states, unknowns, params, alias_subs, zc, whens
         for e in residuals:
             g_exprs.append(sysm.equations[e].xreplace(local))
             g_origin.append(sysm.origins[e])
-        for e, u in assigns:
+        for _, u in assigns:
             sym = sysm.variables[unknowns[u]]
             sub[sym] = local[sym]
     g_z_free = all(not sp.diff(gx, zz).has(*z_syms) for gx in g_exprs for zz in z_syms) if z_syms else True

@@ -289,7 +289,7 @@ def _connection_equations(flat, connections, connectors, input_owner_depth):
         label = "connect(" + ", ".join(p.path + ("" if s > 0 else " (outside)") for p, s in ports) + ")"
         first = ports[0][0]
         for key, decl in type(first)._declarations.items():
-            for idx, name0 in enumerate(decl.scalar_names(first.prefix)):
+            for idx in range(len(decl.scalar_names(first.prefix))):
                 syms = [flat.symbol(decl.scalar_names(p.prefix)[idx]) for p, _ in ports]
                 if decl.kind == "flow":
                     total = sum(s * sym for sym, (_, s) in zip(syms, ports))

@@ -62,7 +62,7 @@ class InputSet:
         self.names = list(model.meta["input_names"])
         self.sources = {}
         self._fns = []
-        for name, (base, order) in zip(self.names, model.meta["input_base"]):
+        for base, order in model.meta["input_base"]:
             src = inputs.get(base, model.flat.input_sources.get(base))
             if src is None:
                 raise ModelError(f"model input '{base}' has no source: pass inputs={{'{base}': ...}} (an "

@@ -88,7 +88,7 @@ def eliminate_aliases(equations, candidates, priority, is_known_expr):
                 if ra != rb and not (ra in bound and rb in bound):
                     uf.union(a, b, s)
                     rnew, _ = uf.find(a)
-                    for old, sold in ((ra, sa), (rb, sb)):
+                    for old in (ra, rb):
                         if old in bound and old != rnew:
                             val, org = bound.pop(old)
                             _, s_old = uf.find(old)   # old = s_old * rnew
