@@ -1,0 +1,508 @@
+"""3-D rigid-body mechanics: World, FixedFrame, RigidBody (6 DOF, quaternion), PrescribedMotion and
+force elements between two frames (PointSpringDamper, Bushing, BumpStop, and the partial
+FrameForceElement for any relative-motion force law). See docs/mechanics3d.md.
+
+Conventions (fixed here, once): every vector on a ``Frame`` is resolved in world axes; a quaternion
+``q = (w, x, y, z)`` rotates frame axes into world axes; frame flows are the force and torque acting ON
+the component through the frame. The equations are exact (no small-angle approximations) except where
+a force law says otherwise (the Bushing's rotational part uses a small-rotation measure).
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+
+from acausal import Component, Connection, Input, ModelError, Parameter, Variable, der
+
+from .frames import Frame
+
+# ----------------------------------------------------------------------------------------------
+# quaternion and vector helpers (sympy, exact)
+# ----------------------------------------------------------------------------------------------
+
+
+def _vec(x):
+    return sp.Matrix(list(x))
+
+
+def cross(a, b):
+    """a x b for 3-vectors (sympy Matrices or sequences)."""
+    a, b = _vec(a), _vec(b)
+    return sp.Matrix([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
+def quat_mul(p, q):
+    """Hamilton product p (x) q of quaternions (w, x, y, z)."""
+    p, q = _vec(p), _vec(q)
+    pv, qv = p[1:, 0], q[1:, 0]
+    w = p[0] * q[0] - (pv.T * qv)[0]
+    v = p[0] * qv + q[0] * pv + cross(pv, qv)
+    return sp.Matrix([w, v[0], v[1], v[2]])
+
+
+def quat_conj(q):
+    q = _vec(q)
+    return sp.Matrix([q[0], -q[1], -q[2], -q[3]])
+
+
+def rotation_matrix(q):
+    """World-from-frame rotation matrix of a quaternion (w, x, y, z).
+
+    The homogeneous form divided by |q|^2 is an exact rotation for any non-zero q, so a slow numerical
+    drift of the quaternion's norm never distorts the body (the norm itself is conserved by the
+    kinematic equation and has no effect on the physics)."""
+    w, x, y, z = _vec(q)
+    n = w**2 + x**2 + y**2 + z**2
+    return sp.Matrix([
+        [w**2 + x**2 - y**2 - z**2, 2 * (x * y - w * z), 2 * (x * z + w * y)],
+        [2 * (x * y + w * z), w**2 - x**2 + y**2 - z**2, 2 * (y * z - w * x)],
+        [2 * (x * z - w * y), 2 * (y * z + w * x), w**2 - x**2 - y**2 + z**2]]) / n
+
+
+def quat_from_cardan(roll, pitch, yaw):
+    """Quaternion of R = Rz(yaw) Ry(pitch) Rx(roll) (sympy expressions, radians)."""
+    qx = sp.Matrix([sp.cos(roll / 2), sp.sin(roll / 2), 0, 0])
+    qy = sp.Matrix([sp.cos(pitch / 2), 0, sp.sin(pitch / 2), 0])
+    qz = sp.Matrix([sp.cos(yaw / 2), 0, 0, sp.sin(yaw / 2)])
+    return quat_mul(qz, quat_mul(qy, qx))
+
+
+def small_rotation(qa, qb):
+    """Rotation vector of frame b relative to frame a, in a's axes, as sin(angle) * axis.
+
+    vee((R_rel - R_rel^T) / 2) for R_rel = R_a^T R_b, computed from the relative quaternion
+    (2 w v / |q|^2): exact to first order, insensitive to the quaternions' signs."""
+    qr = quat_mul(quat_conj(qa), qb)
+    n = qr[0]**2 + qr[1]**2 + qr[2]**2 + qr[3]**2
+    return 2 * qr[0] * qr[1:, 0] / n
+
+
+# ----------------------------------------------------------------------------------------------
+# the direct-connection check
+# ----------------------------------------------------------------------------------------------
+
+def _walk(node):
+    yield node
+    for child in node._children.values():
+        yield from _walk(child)
+
+
+def _connections_of(comp):
+    out = list(getattr(comp, "_runtime_connections", []))
+    if getattr(comp, "_mech3d_leaf", False):
+        return out   # our own components never connect ports inside themselves
+
+    def flat(items):
+        for it in items:
+            if isinstance(it, (list, tuple)):
+                yield from flat(it)
+            elif isinstance(it, Connection):
+                yield it
+    try:
+        out += list(flat(comp.equations() or []))
+    except Exception:  # noqa: BLE001 - flatten reports a broken equations() itself
+        pass
+    return out
+
+
+def check_frame_connections(model):
+    """Refuse connection sets of Frames with two components defining the frame's motion (two bodies,
+    a body and a FixedFrame, ...) or with force-element frames and nothing defining the motion.
+
+    Called by every mechanics3d component's ``equations()``; the result is memoised on the root for an
+    unchanged tree, so the check costs one walk of the tree per compile."""
+    root = model.root()
+    nodes = list(_walk(root))
+    fingerprint = tuple((id(n), len(getattr(n, "_runtime_connections", ()))) for n in nodes)
+    if root.__dict__.get("_mech3d_checked") == fingerprint:
+        return
+    parent = {}
+
+    def find(a):
+        parent.setdefault(a, a)
+        while parent[a] != a:
+            parent[a] = parent[parent[a]]
+            a = parent[a]
+        return a
+
+    frames = {}
+    for n in nodes:
+        if isinstance(n, Frame):
+            frames[id(n)] = n
+            find(id(n))
+    for n in nodes:
+        if not isinstance(n, Component):
+            continue
+        for conn in _connections_of(n):
+            ids = [id(e) for e in conn.elements if isinstance(e, Frame)]
+            for other in ids[1:]:
+                ra, rb = find(ids[0]), find(other)
+                if ra != rb:
+                    parent[rb] = ra
+    groups = {}
+    for i in frames:
+        groups.setdefault(find(i), []).append(frames[i])
+    for members in groups.values():
+        drivers = [f for f in members if f._name in getattr(f._parent, "_driving_frames", lambda: ())()]
+        passive = [f for f in members if getattr(f._parent, "_mech3d_leaf", False) and f not in drivers]
+        if len(drivers) > 1:
+            a, b = drivers[0], drivers[1]
+            raise ModelError(
+                f"frames '{a.path}' ({type(a._parent).__name__}) and '{b.path}' ({type(b._parent).__name__}) "
+                f"are connected directly, but both define the frame's motion (position, orientation and "
+                f"velocities): a rigid frame-to-frame connection between two bodies would be an "
+                f"over-determined, index-3 constraint that acausal.components.mechanics3d does not build. "
+                f"Put a Bushing (stiff, for a near-rigid joint) or another force element (PointSpringDamper, "
+                f"BumpStop, a FrameForceElement) between them, or merge the two bodies into one RigidBody "
+                f"with markers.")
+        if passive and not drivers:
+            names = ", ".join(f"'{f.path}'" for f in passive[:4])
+            raise ModelError(
+                f"force-element frame(s) {names} are not connected to anything that defines a frame's motion; "
+                f"connect them to a RigidBody frame or marker, a FixedFrame, the World or a PrescribedMotion")
+    root.__dict__["_mech3d_checked"] = fingerprint
+
+
+class _Mech3D(Component):
+    """Common base of the 3-D mechanics components (leaf components: they connect nothing inside)."""
+
+    _mech3d_leaf = True
+
+    def _driving_frames(self):
+        """Names of the Frame connectors whose potentials this component defines."""
+        return ()
+
+    def equations(self):
+        check_frame_connections(self)
+        return self.frame_equations()
+
+    def frame_equations(self):
+        return []
+
+
+def _frame_at_rest(frame, r, q):
+    return [sp.Eq(frame.r, _vec(r)), sp.Eq(frame.q, _vec(q)), sp.Eq(frame.v, sp.zeros(3, 1)),
+            sp.Eq(frame.w, sp.zeros(3, 1))]
+
+
+# ----------------------------------------------------------------------------------------------
+# sources of motion
+# ----------------------------------------------------------------------------------------------
+
+class World(_Mech3D):
+    """The inertial frame at the origin. ``g`` documents the model's gravity; every RigidBody carries its
+    own ``g`` parameter (default the same (0, 0, -9.81))."""
+
+    g = Parameter([0.0, 0.0, -9.81], unit="m/s2", shape=3, doc="gravity acceleration in world axes")
+    frame = Frame()
+
+    def _driving_frames(self):
+        return ("frame",)
+
+    def frame_equations(self):
+        return _frame_at_rest(self.frame, [0, 0, 0], [1, 0, 0, 0])
+
+
+class FixedFrame(_Mech3D):
+    """A frame fixed in the world at position r0 with orientation q0 (unit quaternion w, x, y, z)."""
+
+    r0 = Parameter([0.0, 0.0, 0.0], unit="m", shape=3, doc="position of the frame in world axes")
+    q0 = Parameter([1.0, 0.0, 0.0, 0.0], unit="1", shape=4, doc="orientation (unit quaternion w, x, y, z)")
+    frame = Frame()
+
+    def _driving_frames(self):
+        return ("frame",)
+
+    def frame_equations(self):
+        return _frame_at_rest(self.frame, self.r0, self.q0)
+
+
+def _as_source(value):
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        return sp.Float(value)
+    return value
+
+
+class PrescribedMotion(_Mech3D):
+    """A frame moved along a given path (a shaker or actuator).
+
+    ``position``: three sources (x, y, z in world axes, m); ``angles``: three sources (roll, pitch,
+    yaw in rad; orientation R = Rz(yaw) Ry(pitch) Rx(roll)). Each source is a number, a sympy
+    expression of ``acausal.time``, an (n, 2) table of (time, value) or a callable f(t). The frame's
+    velocity and angular velocity are the exact derivatives (tables: of their cubic spline)."""
+
+    u_r = Input(0.0, unit="m", shape=3, doc="prescribed position of the frame, world axes")
+    u_a = Input(0.0, unit="rad", shape=3, doc="prescribed Cardan angles roll, pitch, yaw (R = Rz Ry Rx)")
+    frame = Frame()
+
+    def __init__(self, name=None, position=(0.0, 0.0, 0.0), angles=(0.0, 0.0, 0.0), **modifiers):
+        super().__init__(name, **modifiers)
+        if len(position) != 3 or len(angles) != 3:
+            raise ModelError("PrescribedMotion: position and angles take three sources each")
+        self.set_input("u_r", tuple(_as_source(p) for p in position))
+        self.set_input("u_a", tuple(_as_source(a) for a in angles))
+
+    def _driving_frames(self):
+        return ("frame",)
+
+    def frame_equations(self):
+        q = quat_from_cardan(*self.u_a)
+        dq = sp.Matrix([sp.diff(q[i], self.u_a[0]) * der(self.u_a[0]) + sp.diff(q[i], self.u_a[1])
+                        * der(self.u_a[1]) + sp.diff(q[i], self.u_a[2]) * der(self.u_a[2]) for i in range(4)])
+        w = 2 * quat_mul(dq, quat_conj(q))[1:, 0]     # world angular velocity of a unit quaternion
+        return [sp.Eq(self.frame.r, self.u_r), sp.Eq(self.frame.v, der(self.u_r)), sp.Eq(self.frame.q, q),
+                sp.Eq(self.frame.w, w)]
+
+
+# ----------------------------------------------------------------------------------------------
+# the rigid body
+# ----------------------------------------------------------------------------------------------
+
+_MARKER_CLASSES: dict = {}
+
+
+def _marker_class(cls, names):
+    key = (cls, names)
+    sub = _MARKER_CLASSES.get(key)
+    if sub is None:
+        ns = {"__module__": cls.__module__, "__doc__": cls.__doc__, "_marker_names": names}
+        for n in names:
+            ns[n] = Frame()
+            ns[f"{n}_offset"] = Parameter([0.0, 0.0, 0.0], unit="m", shape=3,
+                                          doc=f"position of marker '{n}' in body axes (from the centre of mass)")
+        sub = type(cls.__name__, (cls,), ns)
+        _MARKER_CLASSES[key] = sub
+    return sub
+
+
+class RigidBody(_Mech3D):
+    """A free rigid body (6 DOF) with its frame at the centre of mass and optional marker frames.
+
+    States: position ``r`` and velocity ``v`` of the centre of mass (world), quaternion ``q`` (w, x, y,
+    z; world from body) and angular velocity ``w`` in BODY axes. Equations: Newton in world axes,
+    dq/dt = q (x) (0, w) / 2, Euler's equations I dw/dt + w x (I w) = torque (body axes) with the full
+    inertia tensor about the centre of mass.
+
+    ``markers={"top_left": (x, y, z), ...}`` adds Frame connectors ``body.top_left`` at those offsets
+    (body axes; parameters ``body.top_left_offset[0..2]``). ``shape=("box", (lx, ly, lz), (r, g, b))``,
+    ``("cylinder", (radius, height), color)`` or ``("sphere", (radius,), color)`` declares the visual."""
+
+    m = Parameter(1.0, unit="kg", doc="mass")
+    I = Parameter([1.0, 1.0, 1.0], unit="kg.m2", shape=3, doc="moments of inertia Ixx, Iyy, Izz (body axes, CoM)")
+    I_prod = Parameter([0.0, 0.0, 0.0], unit="kg.m2", shape=3,
+                       doc="products of inertia Ixy, Ixz, Iyz (tensor entries, body axes, CoM)")
+    g = Parameter([0.0, 0.0, -9.81], unit="m/s2", shape=3, doc="gravity acceleration in world axes")
+    r = Variable(0.0, unit="m", shape=3, doc="position of the centre of mass, world axes")
+    v = Variable(0.0, unit="m/s", shape=3, doc="velocity of the centre of mass, world axes")
+    q = Variable([1.0, 0.0, 0.0, 0.0], unit="1", shape=4, doc="orientation quaternion (w, x, y, z), world from body")
+    w = Variable(0.0, unit="rad/s", shape=3, doc="angular velocity in body axes")
+    frame = Frame()
+    _marker_names: tuple = ()
+
+    def __new__(cls, name=None, markers=None, shape=None, **modifiers):
+        if markers:
+            cls = _marker_class(cls, tuple(markers))
+        return super().__new__(cls)
+
+    def __init__(self, name=None, markers=None, shape=None, **modifiers):
+        markers = dict(markers or {})
+        for n, off in markers.items():
+            if not n.isidentifier() or n in RigidBody._declarations or n in ("frame",):
+                raise ModelError(f"RigidBody marker name '{n}' is not a free identifier")
+            if len(tuple(off)) != 3:
+                raise ModelError(f"RigidBody marker '{n}': offset needs three coordinates, got {off!r}")
+        super().__init__(name, **{f"{n}_offset": list(off) for n, off in markers.items()}, **modifiers)
+        self.shape = _check_shape(shape)
+
+    def _driving_frames(self):
+        return ("frame",) + tuple(self._marker_names)
+
+    def inertia(self):
+        (ixx, iyy, izz), (ixy, ixz, iyz) = self.I, self.I_prod
+        return sp.Matrix([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
+
+    def _inverse_inertia(self):
+        """Symbolic inverse of the inertia tensor (adjugate / determinant): Euler's equations are then
+        explicit in dw/dt, with no linear solve left for run time."""
+        J = self.inertia()
+        return J.adjugate() / J.det()
+
+    def frame_equations(self):
+        R = rotation_matrix(self.q)
+        w_world = R * self.w
+        force = self.frame.f + self.m * self.g
+        torque = self.frame.t
+        eqs = []
+        for n in self._marker_names:
+            mk = getattr(self, n)
+            c = R * getattr(self, f"{n}_offset")
+            force += mk.f
+            torque += mk.t + cross(c, mk.f)
+            eqs += [sp.Eq(mk.r, self.r + c), sp.Eq(mk.q, self.q), sp.Eq(mk.v, self.v + cross(w_world, c)),
+                    sp.Eq(mk.w, w_world)]
+        J = self.inertia()
+        tau_body = R.T * torque - cross(self.w, J * self.w)
+        eqs += [sp.Eq(der(self.r), self.v),
+                sp.Eq(der(self.v), force / self.m),
+                sp.Eq(der(self.q), quat_mul(self.q, [0, self.w[0], self.w[1], self.w[2]]) / 2),
+                sp.Eq(der(self.w), self._inverse_inertia() * tau_body),
+                sp.Eq(self.frame.r, self.r), sp.Eq(self.frame.q, self.q), sp.Eq(self.frame.v, self.v),
+                sp.Eq(self.frame.w, w_world)]
+        return eqs
+
+    def visuals(self):
+        if self.shape is None:
+            return []
+        from acausal.viz import Visual
+        kind, size, color = self.shape
+        return [Visual(kind=kind, frame=self.path, size=tuple(float(s) for s in size),
+                       color=tuple(float(c) for c in color), name=self.path)]
+
+
+def _check_shape(shape):
+    if shape is None:
+        return None
+    shape = tuple(shape)
+    if len(shape) == 2:
+        shape = shape + ((0.6, 0.6, 0.6),)
+    if len(shape) != 3 or shape[0] not in ("box", "cylinder", "sphere"):
+        raise ModelError(f"RigidBody shape: give (kind, size, color) with kind box, cylinder or sphere, got {shape!r}")
+    return shape
+
+
+# ----------------------------------------------------------------------------------------------
+# force elements
+# ----------------------------------------------------------------------------------------------
+
+class _TwoFrames(_Mech3D):
+    a = Frame()
+    b = Frame()
+
+
+class PointSpringDamper(_TwoFrames):
+    """Linear spring and damper in parallel between the origins of frames a and b, along the line joining
+    them: tension f = c (L - L0) + d dL/dt pulls the points together. Needs L > 0."""
+
+    c = Parameter(1.0, unit="N/m", doc="stiffness")
+    d = Parameter(0.0, unit="N.s/m", doc="damping coefficient")
+    L0 = Parameter(0.0, unit="m", doc="unstretched length")
+    L = Variable(1.0, unit="m", doc="distance between the frame origins")
+    f = Variable(0.0, unit="N", doc="tension (positive pulls the frames together)")
+
+    def frame_equations(self):
+        delta = self.b.r - self.a.r
+        e = delta / self.L
+        L_dot = (e.T * (self.b.v - self.a.v))[0]
+        fv = self.f * e                                   # force the element applies to a (towards b)
+        return [sp.Eq(self.L, sp.sqrt((delta.T * delta)[0])),
+                sp.Eq(self.f, self.c * (self.L - self.L0) + self.d * L_dot),
+                sp.Eq(self.a.f, -fv), sp.Eq(self.b.f, fv),
+                sp.Eq(self.a.t, sp.zeros(3, 1)), sp.Eq(self.b.t, sp.zeros(3, 1))]
+
+
+class FrameForceElement(_TwoFrames):
+    """Partial mount for relative-motion force laws between frames a and b.
+
+    Gives ``d`` = position of b's origin relative to a's origin, in a's axes, and ``v_rel`` = its time
+    derivative (the velocity of b's origin seen from frame a, in a's axes: R_a^T (v_b - v_a - w_a x
+    (r_b - r_a))). A subclass defines ``force_law(d, v_rel)``: the force (3, in a's axes) that the element
+    applies to frame b; the equal and opposite force acts on frame a, with the moment of the offset
+    (r_b - r_a) x F, so the element is in balance. The force is also kept as the variable ``f`` (a's
+    axes)."""
+
+    d = Variable(0.0, unit="m", shape=3, doc="position of b relative to a, in a's axes")
+    v_rel = Variable(0.0, unit="m/s", shape=3, doc="time derivative of d (velocity of b seen from a, a's axes)")
+    f = Variable(0.0, unit="N", shape=3, doc="force applied to frame b, in a's axes (the opposite acts on a)")
+
+    def force_law(self, d, v_rel):
+        raise NotImplementedError(f"{type(self).__name__} must define force_law(d, v_rel)")
+
+    def torque_law(self):
+        """Extra torque applied to frame b, in a's axes (the opposite acts on a). Default none."""
+        return None
+
+    def frame_equations(self):
+        Ra = rotation_matrix(self.a.q)
+        delta = self.b.r - self.a.r
+        F = Ra * self.f
+        T = self.torque_law()
+        T = sp.zeros(3, 1) if T is None else Ra * _vec(T)
+        law = _vec(self.force_law(self.d, self.v_rel))
+        if law.shape != (3, 1):
+            raise ModelError(f"{self.describe()}.force_law must return 3 components, got shape {law.shape}")
+        return [sp.Eq(self.d, Ra.T * delta),
+                sp.Eq(self.v_rel, Ra.T * (self.b.v - self.a.v - cross(self.a.w, delta))),
+                sp.Eq(self.f, law),
+                sp.Eq(self.b.f, -F), sp.Eq(self.b.t, -T),
+                sp.Eq(self.a.f, F), sp.Eq(self.a.t, T + cross(delta, F))]
+
+
+class FrameForceTorqueElement(FrameForceElement):
+    """FrameForceElement with a rotational part: ``phi`` = small rotation of b relative to a (a's axes;
+    sin(angle) * axis, exact to first order) and ``w_rel`` = angular velocity of b relative to a (a's
+    axes). A subclass defines ``force_law(d, v_rel)`` and ``moment_law(phi, w_rel)`` (the torque on b,
+    a's axes)."""
+
+    phi = Variable(0.0, unit="rad", shape=3, doc="small rotation of b relative to a, a's axes")
+    w_rel = Variable(0.0, unit="rad/s", shape=3, doc="angular velocity of b relative to a, a's axes")
+    tau = Variable(0.0, unit="N.m", shape=3, doc="torque applied to frame b, in a's axes")
+
+    def moment_law(self, phi, w_rel):
+        return sp.zeros(3, 1)
+
+    def torque_law(self):
+        return self.tau
+
+    def frame_equations(self):
+        Ra = rotation_matrix(self.a.q)
+        return super().frame_equations() + [
+            sp.Eq(self.phi, small_rotation(self.a.q, self.b.q)),
+            sp.Eq(self.w_rel, Ra.T * (self.b.w - self.a.w)),
+            sp.Eq(self.tau, _vec(self.moment_law(self.phi, self.w_rel)))]
+
+
+class Bushing(FrameForceTorqueElement):
+    """Linear 6-direction stiffness and damping between frames a and b, in a's axes (a rubber bushing, a
+    primary suspension). Unloaded, b sits at ``d0`` (a's axes) with the same orientation as a.
+    Force on b: -c (d - d0) - d_t v_rel; torque on b: -c_rot phi - d_rot w_rel (diagonal, a's axes)."""
+
+    c = Parameter([1e6, 1e6, 1e6], unit="N/m", shape=3, doc="translational stiffness along a's x, y, z")
+    d_t = Parameter([0.0, 0.0, 0.0], unit="N.s/m", shape=3, doc="translational damping along a's x, y, z")
+    c_rot = Parameter([1e4, 1e4, 1e4], unit="N.m/rad", shape=3, doc="rotational stiffness about a's x, y, z")
+    d_rot = Parameter([0.0, 0.0, 0.0], unit="N.m.s/rad", shape=3, doc="rotational damping about a's x, y, z")
+    d0 = Parameter([0.0, 0.0, 0.0], unit="m", shape=3, doc="unloaded position of b relative to a, a's axes")
+
+    def force_law(self, d, v_rel):
+        return sp.Matrix([-self.c[i] * (d[i] - self.d0[i]) - self.d_t[i] * v_rel[i] for i in range(3)])
+
+    def moment_law(self, phi, w_rel):
+        return sp.Matrix([-self.c_rot[i] * phi[i] - self.d_rot[i] * w_rel[i] for i in range(3)])
+
+
+class BumpStop(FrameForceElement):
+    """Unilateral contact along the axis ``n`` (unit vector in a's axes): with s = n . (d - d0), contact
+    begins when b has approached a by ``gap`` (s < -gap); then the force on b is (c pen - dc ds/dt) n with
+    pen = -gap - s, zero otherwise. Contact opening and closing are events."""
+
+    c = Parameter(1e6, unit="N/m", doc="contact stiffness")
+    dc = Parameter(0.0, unit="N.s/m", doc="contact damping (only while in contact)")
+    gap = Parameter(0.0, unit="m", doc="free travel in compression before contact")
+    n = Parameter([0.0, 0.0, 1.0], unit="1", shape=3, doc="axis of the stop (unit vector, a's axes)")
+    d0 = Parameter([0.0, 0.0, 0.0], unit="m", shape=3, doc="nominal position of b relative to a, a's axes")
+    pen = Variable(0.0, unit="m", doc="penetration (positive in contact)")
+
+    def force_law(self, d, v_rel):
+        s = (self.n.T * (d - self.d0))[0]
+        s_dot = (self.n.T * v_rel)[0]
+        self._pen_expr = -self.gap - s
+        mag = sp.Piecewise((self.c * self.pen - self.dc * s_dot, self.pen > 0), (0, True))
+        return mag * self.n
+
+    def frame_equations(self):
+        eqs = super().frame_equations()
+        return eqs + [sp.Eq(self.pen, self._pen_expr)]
+
+
+__all__ = ["World", "FixedFrame", "PrescribedMotion", "RigidBody", "PointSpringDamper", "FrameForceElement",
+           "FrameForceTorqueElement", "Bushing", "BumpStop", "check_frame_connections", "quat_mul",
+           "quat_conj", "rotation_matrix", "quat_from_cardan", "small_rotation", "cross", "Frame"]
