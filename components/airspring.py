@@ -1,0 +1,269 @@
+"""Air spring: bellows (main chamber), emergency spring, balloon friction and the assembled AirSpring.
+
+Laws: docs/airspring_parameters.md section 2 (and vehicles/metro_airspring_data.py). The mechanical
+side of every part is written in the relative motion of the TOP PLATE against the BASE (bottom seat),
+in three directions, as plain variables:
+
+    dx, dy, dz   relative displacement top - base [m]; dz = h - h0 (h working height, h0 levelled)
+    vx, vy, vz   their time derivatives [m/s]
+    fx, fy, fz   force exerted BY the spring ON the top plate [N] (the base gets -f)
+
+x is longitudinal, y lateral, z vertical (up). ``AirSpring`` leaves dx..vz free for the component
+that mounts it (a parent writes ``Eq(spring.dz, ...)``, ``Eq(spring.vz, ...)`` and applies
+``spring.fz`` to its bodies); ``AirSpring1D`` mounts it on 1-D flanges (vertical and lateral) for the
+test rigs. A 3-D mount (frames) is another subclass overriding ``mount_equations`` - no physics is
+rewritten.
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+
+from acausal import Component, Output, Parameter, Variable, connect, der
+from acausal.regularize import smooth_abs
+
+from .interfaces import Flange, PneumaticPort
+from .mechanics import PartialCompliant
+from .pneumatics import P_ATM, R_AIR, T_REF, Orifice, PartialGasVolume, Reservoir
+
+
+def dahl_rate(F, v, F_c, x_f, v_eps):
+    """dF/dt of the Dahl friction law dF/dt = (F_c/x_f) (v - |v| F/F_c), |v| rounded below v_eps.
+
+    Rate independent: F depends on the path (displacement), not on the speed, so after a reversal
+    F = F_c (1 - 2 exp(-(x - x_r)/x_f)) whatever the test frequency (friction keeps its full value at
+    the turning points, unlike F_c tanh(v/v_s)).
+    """
+    return (F_c / x_f) * (v - smooth_abs(v, v_eps) * F / F_c)
+
+
+# ---------------------------------------------------------------------------------------------------
+# friction
+# ---------------------------------------------------------------------------------------------------
+class DahlFriction(Component):
+    """Signal-level Coulomb friction (Dahl form): F resists the relative velocity v, |F| -> F_c."""
+
+    F_c = Parameter(1.2e3, unit="N", doc="Coulomb (sliding) friction force")
+    x_f = Parameter(1.0e-3, unit="m", doc="pre-sliding length (F_c / pre-sliding stiffness)")
+    v_eps = Parameter(1.0e-6, unit="m/s", doc="velocity below which |v| is rounded")
+    v = Variable(0.0, unit="m/s", doc="relative sliding velocity (set by the parent)")
+    F = Variable(0.0, unit="N", doc="friction force, acting against v (positive with v)")
+
+    def equations(self):
+        return [sp.Eq(der(self.F), dahl_rate(self.F, self.v, self.F_c, self.x_f, self.v_eps))]
+
+
+class BalloonFriction(PartialCompliant):
+    """1-D balloon friction element between flanges a and b (Dahl-regularised Coulomb friction).
+
+    ``f`` (tension) follows dF/dt = (F_c/x_f)(v - |v| f/F_c), v = d(s_rel)/dt: a pure friction element
+    whose force-displacement loop over +-x_amp has area 4 F_c x_amp when x_amp >> x_f.
+    """
+
+    F_c = Parameter(1.2e3, unit="N", doc="Coulomb (sliding) friction force")
+    x_f = Parameter(1.0e-3, unit="m", doc="pre-sliding length (F_c / pre-sliding stiffness)")
+    v_eps = Parameter(1.0e-6, unit="m/s", doc="velocity below which |v| is rounded")
+    v = Variable(0.0, unit="m/s", doc="relative velocity d(s_rel)/dt")
+
+    def equations(self):
+        return self.compliant_equations() + [
+            sp.Eq(self.v, der(self.s_rel)),
+            sp.Eq(der(self.f), dahl_rate(self.f, self.v, self.F_c, self.x_f, self.v_eps))]
+
+
+# ---------------------------------------------------------------------------------------------------
+# bellows
+# ---------------------------------------------------------------------------------------------------
+class _RelativeMotion:
+    """Declarations of the 3-D relative-motion interface (mixed into the air-spring parts)."""
+
+    dx = Variable(0.0, unit="m", doc="longitudinal displacement of the top plate against the base")
+    dy = Variable(0.0, unit="m", doc="lateral displacement of the top plate against the base")
+    dz = Variable(0.0, unit="m", doc="vertical displacement h - h0 of the top plate against the base")
+    vx = Variable(0.0, unit="m/s", doc="d(dx)/dt")
+    vy = Variable(0.0, unit="m/s", doc="d(dy)/dt")
+    vz = Variable(0.0, unit="m/s", doc="d(dz)/dt")
+    fx = Variable(0.0, unit="N", doc="longitudinal force on the top plate")
+    fy = Variable(0.0, unit="N", doc="lateral force on the top plate")
+    fz = Variable(0.0, unit="N", doc="vertical force on the top plate (up = pushing the plates apart)")
+
+
+class Bellows(_RelativeMotion, PartialGasVolume):
+    """Main chamber of the air spring (rolling-lobe bellows).
+
+    A_e = A0 + dA_dh dz;  V1 = V10 + A0 dz + dA_dh dz^2/2 - c_vy (dx^2 + dy^2)   (dV1/dz = A_e)
+    fz = p_g A_e;  fy = -(p_g 2 c_vy + k_y0) dy;  fx likewise (axisymmetric), p_g = p - p_atm.
+    The lateral volume loss c_vy y^2 is the rolling-lobe geometry (the lobe rolls up on one side and
+    down on the other); its pressure force -p_g dV1/dy = -2 c_vy p_g y is the virtual work of the gas,
+    so the model creates no energy. k_y0 is the rubber shear stiffness.
+    """
+
+    A0 = Parameter(0.1825, unit="m2", doc="effective area at h0")
+    dA_dh = Parameter(-0.0995, unit="m2/m", doc="dA_e/dh (negative: area grows under compression)")
+    V10 = Parameter(0.040, unit="m3", doc="chamber volume at h0, no lateral offset")
+    c_vy = Parameter(0.0549, unit="m", doc="lateral volume coefficient: V1 -= c_vy (dx^2 + dy^2)")
+    k_y0 = Parameter(54.3e3, unit="N/m", doc="rubber shear stiffness (x and y) at zero gauge pressure")
+    p_atm = Parameter(P_ATM, unit="Pa", doc="ambient pressure")
+    A_e = Variable(0.1825, unit="m2", doc="effective area")
+
+    def area(self):
+        return self.A0 + self.dA_dh * self.dz
+
+    def volume(self):
+        return (self.V10 + self.A0 * self.dz + self.dA_dh * self.dz ** 2 / 2
+                - self.c_vy * (self.dx ** 2 + self.dy ** 2))
+
+    def volume_rate(self):
+        return self.area() * self.vz - 2 * self.c_vy * (self.dx * self.vx + self.dy * self.vy)
+
+    def equations(self):
+        pg = self.p - self.p_atm
+        k_lat = 2 * self.c_vy * pg + self.k_y0
+        return self.gas_equations() + [
+            sp.Eq(self.A_e, self.area()),
+            sp.Eq(self.fz, pg * self.area()),
+            sp.Eq(self.fy, -k_lat * self.dy),
+            sp.Eq(self.fx, -k_lat * self.dx)]
+
+
+class EmergencySpring(_RelativeMotion, Component):
+    """Emergency rubber spring under the bellows: no force in normal running; contact when the top
+    plate has dropped by ``gap`` (dz < -gap, deflated spring). In contact: fz = k_z (-gap - dz) and a
+    lateral spring k_y through slide-plate friction mu N (elasto-plastic, Dahl form per axis); out of
+    contact the lateral force relaxes to zero with time constant tau_free. Contact is an event."""
+
+    k_z = Parameter(2.0e6, unit="N/m", doc="vertical stiffness in contact")
+    k_y = Parameter(0.45e6, unit="N/m", doc="lateral stiffness in contact (x and y)")
+    gap = Parameter(0.040, unit="m", doc="drop of the top plate below h0 before contact")
+    mu = Parameter(0.25, unit="1", doc="slide-plate friction coefficient")
+    F_eps = Parameter(1.0, unit="N", doc="small friction limit floor (avoids 0/0 at N = 0)")
+    v_eps = Parameter(1.0e-6, unit="m/s", doc="velocity below which |v| is rounded")
+    tau_free = Parameter(0.01, unit="s", doc="relaxation time of the lateral force out of contact")
+    Fsx = Variable(0.0, unit="N", doc="longitudinal slide-plate force (against vx)")
+    Fsy = Variable(0.0, unit="N", doc="lateral slide-plate force (against vy)")
+    pen = Variable(0.0, unit="m", doc="penetration -gap - dz (contact while positive)")
+
+    def equations(self):
+        pen = -self.gap - self.dz
+        contact = pen > 0
+        N = sp.Piecewise((self.k_z * pen, contact), (0, True))
+        Fmax = self.mu * N + self.F_eps
+        eqs = [sp.Eq(self.pen, pen), sp.Eq(self.fz, N)]
+        for F, v, f in ((self.Fsx, self.vx, self.fx), (self.Fsy, self.vy, self.fy)):
+            rate = sp.Piecewise((self.k_y * (v - smooth_abs(v, self.v_eps) * F / Fmax), contact),
+                                (-F / self.tau_free, True))
+            eqs += [sp.Eq(der(F), rate), sp.Eq(f, -F)]
+        return eqs
+
+
+# ---------------------------------------------------------------------------------------------------
+# assembled air spring
+# ---------------------------------------------------------------------------------------------------
+class AirSpring(_RelativeMotion, Component):
+    """Air spring: bellows + orifice + auxiliary reservoir + emergency spring + balloon friction.
+
+    Mechanical interface: the relative-motion variables dx, dy, dz, vx, vy, vz are left for the
+    mounting component to define (2 x 3 equations); fx, fy, fz (force on the top plate) are computed.
+    Pneumatic ports: ``main`` (bellows) and ``aux`` (reservoir): connect a levelling valve or a
+    differential valve there. Output ``h_err`` = dz for a levelling valve's height-error input.
+    Parameters default to vehicles/metro_airspring_data.py's METRO_AIRSPRING; ``p_level`` is the
+    levelled absolute pressure (the reference at which the gas temperature is T0).
+    """
+
+    n = Parameter(1.4, unit="1", doc="polytropic exponent of both chambers")
+    kappa = Parameter(1.4, unit="1", doc="ratio of specific heats (orifice flow)")
+    R = Parameter(R_AIR, unit="J/(kg.K)", doc="specific gas constant")
+    T0 = Parameter(T_REF, unit="K", doc="gas temperature at the levelled pressure")
+    p_atm = Parameter(P_ATM, unit="Pa", doc="ambient pressure")
+    p_level = Parameter(P_ATM + 56e3 / 0.1825, unit="Pa", doc="levelled absolute pressure (T = T0 there)")
+    A0 = Parameter(0.1825, unit="m2", doc="effective area at h0")
+    dA_dh = Parameter(-0.0995, unit="m2/m", doc="dA_e/dh")
+    V10 = Parameter(0.040, unit="m3", doc="bellows volume at h0")
+    V2 = Parameter(0.0541, unit="m3", doc="auxiliary reservoir volume")
+    c_vy = Parameter(0.0549, unit="m", doc="lateral volume coefficient (L_y = 2 c_vy)")
+    k_y0 = Parameter(54.3e3, unit="N/m", doc="rubber shear stiffness")
+    F_c = Parameter(1.2e3, unit="N", doc="balloon Coulomb friction (lateral and longitudinal)")
+    x_f = Parameter(1.0e-3, unit="m", doc="friction pre-sliding length")
+    d_orifice = Parameter(0.012, unit="m", doc="orifice diameter main chamber <-> reservoir")
+    Cd_orifice = Parameter(0.64, unit="1", doc="orifice discharge coefficient")
+    r_lam = Parameter(0.999, unit="1", doc="pressure ratio above which the orifice flow is linear")
+    k_es_z = Parameter(2.0e6, unit="N/m", doc="emergency spring vertical stiffness")
+    k_es_y = Parameter(0.45e6, unit="N/m", doc="emergency spring lateral stiffness")
+    gap_es = Parameter(0.040, unit="m", doc="drop below h0 before the emergency spring carries")
+    mu_es = Parameter(0.25, unit="1", doc="emergency slide-plate friction coefficient")
+
+    h_err = Output(0.0, unit="m", doc="height error h - h0 (= dz), for a levelling valve")
+
+    bellows = Bellows()
+    orifice = Orifice()
+    reservoir = Reservoir()
+    emergency = EmergencySpring()
+    friction_x = DahlFriction()
+    friction_y = DahlFriction()
+    main = PneumaticPort()
+    aux = PneumaticPort()
+
+    def bindings(self):
+        b, o, r, e = self.bellows, self.orifice, self.reservoir, self.emergency
+        out = {}
+        for gas in (b, r):
+            out.update({gas.n: self.n, gas.R: self.R, gas.T0: self.T0, gas.p_ref: self.p_level})
+        out.update({b.A0: self.A0, b.dA_dh: self.dA_dh, b.V10: self.V10, b.c_vy: self.c_vy,
+                    b.k_y0: self.k_y0, b.p_atm: self.p_atm, r.V0: self.V2,
+                    o.d: self.d_orifice, o.Cd: self.Cd_orifice, o.kappa: self.kappa, o.R: self.R,
+                    o.T: self.T0, o.r_lam: self.r_lam,
+                    e.k_z: self.k_es_z, e.k_y: self.k_es_y, e.gap: self.gap_es, e.mu: self.mu_es})
+        for fr in (self.friction_x, self.friction_y):
+            out.update({fr.F_c: self.F_c, fr.x_f: self.x_f})
+        return out
+
+    def core_equations(self):
+        b, e = self.bellows, self.emergency
+        eqs = []
+        for part in (b, e):
+            for k in ("dx", "dy", "dz", "vx", "vy", "vz"):
+                eqs.append(sp.Eq(getattr(part, k), getattr(self, k)))
+        eqs += [sp.Eq(self.friction_x.v, self.vx), sp.Eq(self.friction_y.v, self.vy),
+                sp.Eq(self.fz, b.fz + e.fz),
+                sp.Eq(self.fy, b.fy + e.fy - self.friction_y.F),
+                sp.Eq(self.fx, b.fx + e.fx - self.friction_x.F),
+                sp.Eq(self.h_err, self.dz),
+                connect(self.main, b.port, self.orifice.a),
+                connect(self.orifice.b, self.reservoir.port, self.aux)]
+        return eqs
+
+    def mount_equations(self):
+        """Equations that define dx..vz and take fx..fz to the mounting bodies; none here."""
+        return []
+
+    def equations(self):
+        return self.core_equations() + self.mount_equations()
+
+
+class AirSpring1D(AirSpring):
+    """AirSpring mounted on 1-D flanges: vertical (top_z, base_z; h = top_z.s - base_z.s) and lateral
+    (top_y, base_y; dy = top_y.s - base_y.s). Longitudinal motion is held at zero."""
+
+    h0 = Parameter(0.200, unit="m", doc="levelled working height (top_z.s - base_z.s at dz = 0)")
+    top_z = Flange()
+    base_z = Flange()
+    top_y = Flange()
+    base_y = Flange()
+
+    def mount_equations(self):
+        return [sp.Eq(self.dz, self.top_z.s - self.base_z.s - self.h0),
+                sp.Eq(self.vz, der(self.top_z.s) - der(self.base_z.s)),
+                sp.Eq(self.dy, self.top_y.s - self.base_y.s),
+                sp.Eq(self.vy, der(self.top_y.s) - der(self.base_y.s)),
+                sp.Eq(self.dx, 0), sp.Eq(self.vx, 0),
+                sp.Eq(self.top_z.f, -self.fz), sp.Eq(self.base_z.f, self.fz),
+                sp.Eq(self.top_y.f, -self.fy), sp.Eq(self.base_y.f, self.fy)]
+
+
+def airspring_modifiers(data) -> dict:
+    """AirSpring parameter modifiers from a MetroAirSpringData (vehicles/metro_airspring_data.py)."""
+    return dict(n=data.n_poly, kappa=data.kappa, R=data.R_gas, T0=data.T0, p_atm=data.p_atm,
+                A0=data.A0, dA_dh=data.dA_dh, V10=data.V10, V2=data.V2, c_vy=data.c_vy, k_y0=data.k_y0,
+                F_c=data.F_c, x_f=data.x_f, d_orifice=data.d_orifice, Cd_orifice=data.Cd_orifice,
+                r_lam=data.laminar_ratio, k_es_z=data.k_es_z, k_es_y=data.k_es_y, gap_es=data.gap_es,
+                mu_es=data.mu_es)

@@ -1,0 +1,304 @@
+"""Pneumatics: polytropic gas volumes, orifices, valves, supply and atmosphere.
+
+Conventions (see ``components.interfaces.PneumaticPort``): the port potential is the absolute
+pressure ``p`` [Pa], the flow ``m_flow`` [kg/s] is positive INTO the component.
+
+Laws (REFERENCE.md section 2, docs/airspring_parameters.md section 2):
+
+* chamber with volume V(t) and mass inflow mdot, polytropic exponent n:
+  ``dp/dt = n/V (R T mdot - p dV/dt)`` with ``T = T0 (p/p_ref)^((n-1)/n)``. This is exactly mass
+  conservation for the gas mass ``m = p V / (R T)`` (it integrates to ``m`` with ``dm/dt = mdot``), so a
+  closed network conserves ``sum m_i``.
+* orifice (Saint-Venant-Wantzel nozzle, Simscape form) of area ``Cd pi d^2/4``; choked for
+  ``r = p_d/p_u <= r_cr``; for ``r > r_lam`` (0.999) linear in ``(1 - r)`` and continuous with the
+  nozzle at ``r_lam``.  The linear branch is the same straight line ``G_lam (p_a - p_b)`` for both flow
+  directions, so the flow is C-infinity through zero pressure difference, and a small-amplitude
+  oscillation that stays in the band is exactly linear (no events).  Leaving the band, choking and the
+  flow direction are zero-crossing events (Piecewise), i.e. located switches, not chattering kinks.
+
+Shared helpers at module top: ``nozzle_psi`` and ``orifice_mass_flow`` (used by Orifice, the valves
+and any other component that needs compressible restriction flow).
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+
+from acausal import Component, Input, Parameter, Variable, der
+from acausal.regularize import smooth_step
+
+from .interfaces import Flange, PneumaticPort
+
+P_ATM = 101325.0
+R_AIR = 287.05
+T_REF = 293.15
+KAPPA = 1.4
+
+
+# ---------------------------------------------------------------------------------------------------
+# shared flow law
+# ---------------------------------------------------------------------------------------------------
+def critical_ratio(kappa):
+    """Critical pressure ratio (2/(kappa+1))^(kappa/(kappa-1)) (0.528 for air)."""
+    return (2 / (kappa + 1)) ** (kappa / (kappa - 1))
+
+
+def nozzle_psi(r, kappa, choke=True):
+    """Flow function of the isentropic nozzle, sqrt(r^(2/k) - r^((k+1)/k)), constant below r_cr."""
+    f = r ** (2 / kappa) - r ** ((kappa + 1) / kappa)
+    # sqrt(f) written as (f^2 + 1e-30)^(1/4): equal to sqrt(f) wherever the branch is used (f > 0), and
+    # finite for r > 1. Workaround for the core's code generator, which hoists common subexpressions
+    # out of Piecewise branches and so evaluates sqrt(f) of the inactive branch (math domain error);
+    # see tests/acausal/test_core_issues_pneumatic.py.
+    sub = (f ** 2 + 1e-30) ** sp.Rational(1, 4)
+    if not choke:
+        return sub
+    r_cr = critical_ratio(kappa)
+    psi_cr = sp.sqrt(r_cr ** (2 / kappa) - r_cr ** ((kappa + 1) / kappa))
+    return sp.Piecewise((psi_cr, r <= r_cr), (sub, True))
+
+
+def nozzle_coefficient(area, R, T, kappa):
+    """C such that mdot = C p_u psi(r): area sqrt(2 kappa/((kappa-1) R T))."""
+    return area * sp.sqrt(2 * kappa / ((kappa - 1) * R * T))
+
+
+def laminar_conductance(area, R, T, kappa, r_lam):
+    """Slope G [kg/(s Pa)] of the linear branch: mdot = G (p_a - p_b) for p_d/p_u > r_lam."""
+    return nozzle_coefficient(area, R, T, kappa) * nozzle_psi(r_lam, kappa, choke=False) / (1 - r_lam)
+
+
+def orifice_mass_flow(p_a, p_b, area, R, T, kappa, r_lam):
+    """Mass flow from a to b [kg/s] through an effective area ``area`` (= Cd * geometric area).
+
+    Saint-Venant nozzle with choking, upstream = the higher pressure, upstream temperature T; linear
+    ``G (p_a - p_b)`` inside the band p_d/p_u > r_lam (both directions).
+    """
+    C = nozzle_coefficient(area, R, T, kappa)
+    G = laminar_conductance(area, R, T, kappa, r_lam)
+    dp = p_a - p_b
+    return sp.Piecewise(
+        (G * dp, (p_b - r_lam * p_a > 0) & (p_a - r_lam * p_b > 0)),
+        (C * p_a * nozzle_psi(p_b / p_a, kappa), dp > 0),
+        (-C * p_b * nozzle_psi(p_a / p_b, kappa), True))
+
+
+def orifice_mass_flow_numeric(p_a, p_b, area, R=R_AIR, T=T_REF, kappa=KAPPA, r_lam=0.999):
+    """Plain-float version of ``orifice_mass_flow`` (for tests and post-processing)."""
+    import math
+    r_cr = (2 / (kappa + 1)) ** (kappa / (kappa - 1))
+
+    def psi(r):
+        r = max(r, r_cr)
+        return math.sqrt(r ** (2 / kappa) - r ** ((kappa + 1) / kappa))
+
+    C = area * math.sqrt(2 * kappa / ((kappa - 1) * R * T))
+    G = C * psi(r_lam) / (1 - r_lam)
+    if p_b > r_lam * p_a and p_a > r_lam * p_b:
+        return G * (p_a - p_b)
+    if p_a > p_b:
+        return C * p_a * psi(p_b / p_a)
+    return -C * p_b * psi(p_a / p_b)
+
+
+# ---------------------------------------------------------------------------------------------------
+# volumes
+# ---------------------------------------------------------------------------------------------------
+class PartialGasVolume(Component):
+    """Gas volume with one port; subclasses give ``volume()`` (an expression) and its rate."""
+
+    n = Parameter(1.4, unit="1", doc="polytropic exponent (1.4 adiabatic, 1 isothermal)")
+    R = Parameter(R_AIR, unit="J/(kg.K)", doc="specific gas constant")
+    T0 = Parameter(T_REF, unit="K", doc="gas temperature at the reference pressure p_ref")
+    p_ref = Parameter(P_ATM, unit="Pa", doc="reference (levelled) pressure at which T = T0")
+    p = Variable(P_ATM, unit="Pa", doc="absolute gas pressure")
+    V = Variable(0.05, unit="m3", doc="gas volume")
+    m = Variable(0.05, unit="kg", doc="gas mass p V/(R T)")
+    T = Variable(T_REF, unit="K", doc="gas temperature (isentropic from p/p_ref)")
+    port = PneumaticPort()
+
+    def volume(self):
+        raise NotImplementedError
+
+    def volume_rate(self):
+        """dV/dt; default: the chain-rule derivative of volume()."""
+        return der(self.volume())
+
+    def gas_equations(self):
+        n, R = self.n, self.R
+        T = self.T0 * (self.p / self.p_ref) ** ((n - 1) / n)
+        return [sp.Eq(self.port.p, self.p),
+                sp.Eq(self.V, self.volume()),
+                sp.Eq(self.T, T),
+                sp.Eq(self.m, self.p * self.V / (R * self.T)),
+                sp.Eq(der(self.p), n / self.volume() * (R * T * self.port.m_flow - self.p * self.volume_rate()))]
+
+    def equations(self):
+        return self.gas_equations()
+
+
+class Reservoir(PartialGasVolume):
+    """Constant-volume chamber (auxiliary reservoir of an air spring)."""
+
+    V0 = Parameter(0.05, unit="m3", doc="volume")
+
+    def volume(self):
+        return self.V0
+
+    def volume_rate(self):
+        return sp.S.Zero
+
+
+class Chamber(PartialGasVolume):
+    """Piston chamber: volume V = V0 + A (flange.s - s0); the gas pushes the flange along +s.
+
+    The force the flange takes from outside is ``flange.f = -(p - p_amb) A`` (massless piston), so a
+    Mass connected to the flange is pushed by ``(p - p_amb) A``.
+    """
+
+    V0 = Parameter(0.05, unit="m3", doc="volume at flange.s = s0")
+    A = Parameter(0.01, unit="m2", doc="piston area (dV/ds)")
+    s0 = Parameter(0.0, unit="m", doc="flange position at which V = V0")
+    p_amb = Parameter(P_ATM, unit="Pa", doc="ambient pressure on the back of the piston")
+    flange = Flange()
+
+    def volume(self):
+        return self.V0 + self.A * (self.flange.s - self.s0)
+
+    def equations(self):
+        return self.gas_equations() + [sp.Eq(self.flange.f, -(self.p - self.p_amb) * self.A)]
+
+
+# ---------------------------------------------------------------------------------------------------
+# sources
+# ---------------------------------------------------------------------------------------------------
+class Supply(Component):
+    """Fixed-pressure source (main reservoir pipe), absolute pressure p."""
+
+    p = Parameter(P_ATM + 0.8e6, unit="Pa", doc="absolute supply pressure")
+    port = PneumaticPort()
+
+    def equations(self):
+        return [sp.Eq(self.port.p, self.p)]
+
+
+class Atmosphere(Supply):
+    """Ambient air at p_atm."""
+
+    p = Parameter(P_ATM, unit="Pa", doc="atmospheric pressure (absolute)")
+
+
+# ---------------------------------------------------------------------------------------------------
+# restrictions and valves
+# ---------------------------------------------------------------------------------------------------
+class PartialRestriction(Component):
+    """Two ports; m_flow from a to b (a.m_flow = m_flow, b.m_flow = -m_flow)."""
+
+    Cd = Parameter(0.64, unit="1", doc="discharge coefficient")
+    d = Parameter(0.012, unit="m", doc="geometric diameter")
+    kappa = Parameter(KAPPA, unit="1", doc="ratio of specific heats")
+    R = Parameter(R_AIR, unit="J/(kg.K)", doc="specific gas constant")
+    T = Parameter(T_REF, unit="K", doc="upstream gas temperature used in the flow law")
+    r_lam = Parameter(0.999, unit="1", doc="pressure ratio above which the flow is linear in (1 - r)")
+    a = PneumaticPort()
+    b = PneumaticPort()
+    m_flow = Variable(0.0, unit="kg/s", doc="mass flow from a to b")
+
+    def area(self):
+        return self.Cd * sp.pi * self.d ** 2 / 4
+
+    def opening(self):
+        return sp.S.One
+
+    def equations(self):
+        return [sp.Eq(self.a.m_flow, self.m_flow), sp.Eq(self.b.m_flow, -self.m_flow),
+                sp.Eq(self.m_flow, self.opening() * orifice_mass_flow(
+                    self.a.p, self.b.p, self.area(), self.R, self.T, self.kappa, self.r_lam))]
+
+
+class Orifice(PartialRestriction):
+    """Sharp-edged orifice (main chamber <-> reservoir): Saint-Venant flow with choking and a linear
+    branch near zero pressure difference."""
+
+
+class Pipe(Component):
+    """Laminar pipe (Hagen-Poiseuille) without volume: m_flow = rho pi d^4/(128 mu L) (p_a - p_b),
+    rho at the mean pressure."""
+
+    d = Parameter(0.02, unit="m", doc="inner diameter")
+    L = Parameter(1.0, unit="m", doc="length")
+    mu = Parameter(1.81e-5, unit="Pa.s", doc="dynamic viscosity of air")
+    R = Parameter(R_AIR, unit="J/(kg.K)", doc="specific gas constant")
+    T = Parameter(T_REF, unit="K", doc="gas temperature")
+    a = PneumaticPort()
+    b = PneumaticPort()
+    m_flow = Variable(0.0, unit="kg/s", doc="mass flow from a to b")
+
+    def equations(self):
+        rho = (self.a.p + self.b.p) / (2 * self.R * self.T)
+        return [sp.Eq(self.a.m_flow, self.m_flow), sp.Eq(self.b.m_flow, -self.m_flow),
+                sp.Eq(self.m_flow, rho * sp.pi * self.d ** 4 / (128 * self.mu * self.L) * (self.a.p - self.b.p))]
+
+
+class DifferentialValve(PartialRestriction):
+    """Differential pressure valve between a and b: shut while |p_a - p_b| <= dp_set, fully open at
+    dp_set + band (C1 cubic opening), flow as the orifice law of diameter d."""
+
+    dp_set = Parameter(0.15e6, unit="Pa", doc="opening pressure difference (paper: 0.1-0.2 MPa)")
+    band = Parameter(0.01e6, unit="Pa", doc="pressure rise above dp_set to full opening")
+    d = Parameter(0.010, unit="m", doc="effective diameter when fully open")
+
+    def opening(self):
+        dp = self.a.p - self.b.p
+        return smooth_step(dp - self.dp_set, self.band) + smooth_step(-dp - self.dp_set, self.band)
+
+
+class LevellingValve(Component):
+    """Height-controlled levelling valve: charges the spring from ``supply`` when the spring is too low,
+    exhausts it to ``exhaust`` when too high, shut inside the dead band.
+
+    ``e`` is the height error h - h_nominal (positive: too high). Opening fractions
+    ``x_ch = smooth_step(-e - dead_band, ramp)``, ``x_ex = smooth_step(e - dead_band, ramp)``, each
+    through a first-order lag ``tau`` when built with ``lag=True`` (default). Flow into the spring:
+    ``y_ch * mdot(supply -> spring) - y_ex * mdot(spring -> exhaust)`` with the orifice law of
+    diameter d (pressure-ratio dependent, choked when the ratio is below 0.528).
+    """
+
+    dead_band = Parameter(0.005, unit="m", doc="dead band half-width about the nominal height")
+    ramp = Parameter(0.005, unit="m", doc="height error beyond the dead band to full opening")
+    tau = Parameter(1.0, unit="s", doc="time lag of the opening (lag=True)")
+    Cd = Parameter(0.64, unit="1", doc="discharge coefficient")
+    d = Parameter(0.006, unit="m", doc="effective valve diameter (charge and exhaust)")
+    kappa = Parameter(KAPPA, unit="1", doc="ratio of specific heats")
+    R = Parameter(R_AIR, unit="J/(kg.K)", doc="specific gas constant")
+    T = Parameter(T_REF, unit="K", doc="upstream gas temperature used in the flow law")
+    r_lam = Parameter(0.999, unit="1", doc="linear-branch pressure ratio of the flow law")
+    e = Input(0.0, unit="m", doc="height error h - h_nominal (positive: spring too high)")
+    y_ch = Variable(0.0, unit="1", doc="charging opening (after the lag)")
+    y_ex = Variable(0.0, unit="1", doc="exhaust opening (after the lag)")
+    m_flow = Variable(0.0, unit="kg/s", doc="mass flow into the spring")
+    supply = PneumaticPort()
+    spring = PneumaticPort()
+    exhaust = PneumaticPort()
+
+    def __init__(self, name=None, lag=True, **modifiers):
+        self._lag = bool(lag)
+        super().__init__(name, **modifiers)
+
+    def equations(self):
+        x_ch = smooth_step(-self.e - self.dead_band, self.ramp)
+        x_ex = smooth_step(self.e - self.dead_band, self.ramp)
+        if self._lag:
+            open_eqs = [sp.Eq(self.tau * der(self.y_ch), x_ch - self.y_ch),
+                        sp.Eq(self.tau * der(self.y_ex), x_ex - self.y_ex)]
+        else:
+            open_eqs = [sp.Eq(self.y_ch, x_ch), sp.Eq(self.y_ex, x_ex)]
+        area = self.Cd * sp.pi * self.d ** 2 / 4
+        args = (area, self.R, self.T, self.kappa, self.r_lam)
+        q_ch = orifice_mass_flow(self.supply.p, self.spring.p, *args)
+        q_ex = orifice_mass_flow(self.spring.p, self.exhaust.p, *args)
+        return open_eqs + [
+            sp.Eq(self.supply.m_flow, self.y_ch * q_ch),
+            sp.Eq(self.exhaust.m_flow, -self.y_ex * q_ex),
+            sp.Eq(self.m_flow, self.y_ch * q_ch - self.y_ex * q_ex),
+            sp.Eq(self.spring.m_flow, -self.m_flow)]
