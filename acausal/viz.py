@@ -186,9 +186,7 @@ def _check_visual(v: Visual, i: int) -> None:
         vert = np.asarray(v.mesh[0], dtype=float)
         faces = np.asarray(v.mesh[1])
         if vert.ndim != 2 or vert.shape[1] != 3 or faces.ndim != 2 or faces.shape[1] != 3:
-            raise VizError(
-                f"{lab}: mesh vertices must be Nx3 and faces Mx3, got {vert.shape} and {faces.shape}"
-            )
+            raise VizError(f"{lab}: mesh vertices must be Nx3 and faces Mx3, got {vert.shape} and {faces.shape}")
         if faces.size and (faces.min() < 0 or faces.max() >= len(vert)):
             raise VizError(f"{lab}: mesh faces index vertices that do not exist")
     if len(tuple(v.offset)) != 3:
@@ -273,7 +271,16 @@ def _track(res, v: Visual, i: int, n: int) -> _Track:
 
 def _tracks(res, visuals: Sequence[Visual]) -> list[_Track]:
     t = _times(res)
-    return [_track(res, v, i, t.size) for i, v in enumerate(visuals)]
+    out = []
+    for i, v in enumerate(visuals):
+        try:
+            out.append(_track(res, v, i, t.size))
+        except VizError as e:
+            lab = _label(v, i)
+            if str(e).startswith(lab):
+                raise
+            raise VizError(f"{lab}: {e}") from None
+    return out
 
 
 # --------------------------------------------------------------------------
@@ -497,6 +504,62 @@ class _Player:
         self.k = k
         self.scene.update(self.res, k)
         self.readout.content = self._readout_text(k, self.signals, self.n_y)
+        self._update_markers()
+
+    # Plots: each signal (decimated to <= _PLOT_POINTS points) with a marker at
+    # the current time, moved at most every 0.2 s while playing (a marker move
+    # only re-sends the small series options, not the data).
+    _PLOT_POINTS = 2000
+
+    def add_plots(self, signals: Sequence[str], ys) -> None:
+        import viser.uplot as uplot
+
+        n = len(self.t)
+        self._plot_idx = np.unique(np.linspace(0, n - 1, min(n, self._PLOT_POINTS)).round().astype(int))
+        tt = self.t[self._plot_idx]
+        self._plots = []
+        with self.server.gui.add_folder("Signals"):
+            for s, y in zip(signals, ys):
+                yy = y[self._plot_idx]
+                h = self.server.gui.add_uplot(
+                    data=(tt, yy, yy),
+                    series=self._plot_series(uplot, s, 0),
+                    title=s,
+                    scales={"x": uplot.Scale(time=False, auto=True), "y": uplot.Scale(auto=True)},
+                    axes=(uplot.Axis(label="t (s)"), uplot.Axis(size=72)),
+                    legend=uplot.Legend(show=False),
+                    cursor=uplot.Cursor(show=False),
+                    aspect=1.6,
+                )
+                self._plots.append((h, s))
+        self._marker_k = 0
+
+    @staticmethod
+    def _plot_series(uplot, label: str, j: int):
+        return (
+            uplot.Series(label="t (s)"),
+            uplot.Series(label=label, stroke="#1f77b4", width=2),
+            uplot.Series(
+                label="now",
+                stroke="rgba(0,0,0,0)",
+                width=0,
+                points={"show": True, "size": 9, "filter": (j,), "stroke": "#d62728", "fill": "#d62728"},
+            ),
+        )
+
+    def _update_markers(self, force: bool = False) -> None:
+        plots = getattr(self, "_plots", None)
+        if not plots:
+            return
+        j = int(np.clip(np.searchsorted(self.t[self._plot_idx], self.t[self.k]), 0, len(self._plot_idx) - 1))
+        now = time.monotonic()
+        if j == self._marker_k or (not force and self.playing and now - getattr(self, "_marker_at", 0) < 0.2):
+            return
+        import viser.uplot as uplot
+
+        self._marker_k, self._marker_at = j, now
+        for h, label in plots:
+            h.series = self._plot_series(uplot, label, j)
 
     def _run(self) -> None:
         dt = 1.0 / 30.0
@@ -507,6 +570,7 @@ class _Player:
             step, last = now - last, now
             if not self.playing:
                 sim_time = float(self.t[self.k])
+                self._update_markers(force=True)
                 continue
             sim_time += step * self.speed
             if sim_time > self.t[-1]:
@@ -532,6 +596,8 @@ class _Player:
 
     def stop(self) -> None:
         self._stop.set()
+        if self._thread is not threading.current_thread():
+            self._thread.join(timeout=2.0)
 
 
 def _add_ground(server, up: str) -> None:
@@ -583,22 +649,7 @@ def serve(
         scene.update(res, 0)
         player = _Player(server, scene, res, t, signals, ys)
         if signals:
-            import viser.uplot as uplot
-
-            with server.gui.add_folder("Signals"):
-                for s, y in zip(signals, ys):
-                    server.gui.add_uplot(
-                        data=(t, y),
-                        series=(
-                            uplot.Series(label="t (s)"),
-                            uplot.Series(label=s, stroke="#1f77b4", width=2),
-                        ),
-                        title=s,
-                        scales={"x": uplot.Scale(time=False, auto=True), "y": uplot.Scale(auto=True)},
-                        axes=(uplot.Axis(label="t (s)"), uplot.Axis(size=72)),
-                        legend=uplot.Legend(show=False),
-                        aspect=1.6,
-                    )
+            player.add_plots(signals, ys)
     except BaseException:
         if player is not None:
             player.stop()
@@ -662,12 +713,7 @@ def _standalone_html(recording: bytes, title: str = "acausal recording") -> str:
     client = Path(viser.__file__).resolve().parent / "client" / "build" / "index.html"
     html = client.read_text(encoding="utf-8")
     b64 = base64.b64encode(recording).decode("ascii")
-    inject = (
-        "<script>"
-        f'window.__VISER_EMBED_DATA__="{b64}";'
-        "window.__VISER_EMBED_CONFIG__={darkMode:false};"
-        "</script>"
-    )
+    inject = f'<script>window.__VISER_EMBED_DATA__="{b64}";window.__VISER_EMBED_CONFIG__={{darkMode:false}};</script>'
     head_end = html.index("</head>")
     html = html[:head_end] + inject + html[head_end:]
     html = re.sub(r"<title>.*?</title>", f"<title>{_html_escape(title)}</title>", html, count=1, flags=re.S)

@@ -58,9 +58,7 @@ class Chromium:
             f"--window-size={width},{height}",
             "about:blank",
         ]
-        self.proc = subprocess.Popen(
-            args, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=self._log
-        )
+        self.proc = subprocess.Popen(args, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=self._log)
         self.ws = None
         try:
             port_file = os.path.join(self.dir, "DevToolsActivePort")
@@ -134,9 +132,7 @@ class Chromium:
         self.cmd("Page.navigate", url=url)
 
     def eval(self, expr: str, timeout: float = 30.0):
-        r = self.cmd(
-            "Runtime.evaluate", timeout=timeout, expression=expr, returnByValue=True, awaitPromise=True
-        )
+        r = self.cmd("Runtime.evaluate", timeout=timeout, expression=expr, returnByValue=True, awaitPromise=True)
         if "exceptionDetails" in r:
             raise RuntimeError(f"JS error in {expr!r}: {r['exceptionDetails']}")
         return r.get("result", {}).get("value")

@@ -228,7 +228,16 @@ def test_serve_renders_in_chromium(tmp_path):
         port = server.get_port()
         with browser.Chromium(width=1280, height=720) as chrome:
             chrome.navigate(f"http://127.0.0.1:{port}/")
-            region = canvas_region(chrome)
+            x0, y0, x1, y1 = canvas_region(chrome)
+            chrome.rect(".mantine-Slider-root")  # wait for the GUI
+            # Leave out the control panel floating over the canvas (its plot has a red marker).
+            panel_x = chrome.eval(
+                "(() => { let e = document.querySelector('.mantine-Slider-root');"
+                " while (e && getComputedStyle(e).position !== 'absolute') e = e.parentElement;"
+                " return e ? e.getBoundingClientRect().x : null; })()"
+            )
+            assert panel_x and panel_x > 0.5 * x1
+            region = (x0, y0, min(x1, int(panel_x)), y1)
             chrome.hide_notifications()
             img, (cx0, cy0, n0) = wait_for_box(chrome, region)
             # A real 3-D render: shading, grid, shadows -> many colours.
