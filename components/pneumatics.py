@@ -77,9 +77,11 @@ def orifice_mass_flow(p_a, p_b, area, R, T, kappa, r_lam):
     C = nozzle_coefficient(area, R, T, kappa)
     G = laminar_conductance(area, R, T, kappa, r_lam)
     dp = p_a - p_b
+    # the three branches use only the two band-edge relations (no separate flow-direction relation),
+    # so a flow reversal inside the band triggers no event
     return sp.Piecewise(
         (G * dp, (p_b - r_lam * p_a > 0) & (p_a - r_lam * p_b > 0)),
-        (C * p_a * nozzle_psi(p_b / p_a, kappa), dp > 0),
+        (C * p_a * nozzle_psi(p_b / p_a, kappa), p_b - r_lam * p_a <= 0),
         (-C * p_b * nozzle_psi(p_a / p_b, kappa), True))
 
 
