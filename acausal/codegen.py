@@ -20,21 +20,24 @@ import sys
 import tempfile
 from pathlib import Path
 
+import symengine as se
 import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
 from .declare import time
 
-GENERATOR_VERSION = "1"
+GENERATOR_VERSION = "2"
 
 
 class _Printer(PythonCodePrinter):
+    """Prints scalar Python; symbols are looked up by name (arguments like x[3], or CSE temporaries)."""
+
     def __init__(self, names):
         super().__init__({"fully_qualified_modules": True, "inline": True, "allow_unknown_functions": False})
         self._names = names
 
     def _print_Symbol(self, expr):
-        name = self._names.get(expr)
+        name = self._names.get(expr.name)
         if name is None:
             raise KeyError(f"code generation: no argument for symbol {expr}")
         return name
@@ -44,6 +47,12 @@ class _Printer(PythonCodePrinter):
 
     def _print_Integer(self, expr):
         return f"{float(expr)!r}" if abs(int(expr)) < 2**53 else super()._print_Integer(expr)
+
+    def _print_BooleanTrue(self, expr):
+        return "True"
+
+    def _print_BooleanFalse(self, expr):
+        return "False"
 
     def _print_Pow(self, expr, rational=False):
         base, exp = expr.args
@@ -58,42 +67,63 @@ class _Printer(PythonCodePrinter):
         return f"({self.parenthesize(base, 100)}**{self.parenthesize(exp, 100)})"
 
 
-def _arg_names(sys_):
-    names = {time: "t"}
-    for i, s in enumerate(sys_.states):
-        names[s] = f"x[{i}]"
-    for i, s in enumerate(sys_.z):
-        names[s] = f"z[{i}]"
-    for i, s in enumerate(list(sys_.params) + list(sys_.modes)):
-        names[s] = f"p[{i}]"
-    for i, s in enumerate(sys_.inputs):
-        names[s] = f"u[{i}]"
-    return names
+class _Symbols:
+    """The symengine side: every argument symbol gets a safe name _a<k>, printed as x[i], p[j], ..."""
+
+    def __init__(self, sys_):
+        self.safe = {}       # sympy symbol -> symengine symbol
+        self.names = {}      # safe name -> printed argument
+        groups = [("t", [time])]
+        groups += [(f"x[{i}]", [s]) for i, s in enumerate(sys_.states)]
+        groups += [(f"z[{i}]", [s]) for i, s in enumerate(sys_.z)]
+        groups += [(f"p[{i}]", [s]) for i, s in enumerate(list(sys_.params) + list(sys_.modes))]
+        groups += [(f"u[{i}]", [s]) for i, s in enumerate(sys_.inputs)]
+        for printed, (sym,) in groups:
+            k = len(self.safe)
+            self.safe[sym] = se.Symbol(f"_a{k}")
+            self.names[f"_a{k}"] = printed
+        self._subs = {se.Symbol(s.name): v for s, v in self.safe.items()}
+
+    def convert(self, exprs):
+        exprs = list(exprs)
+        if not exprs:
+            return []
+        try:   # one matrix, so the substitution map crosses into symengine once
+            mat = se.DenseMatrix(len(exprs), 1, [se.sympify(e) for e in exprs]).xreplace(self._subs)
+            return [mat[k, 0] for k in range(len(exprs))]
+        except Exception:  # noqa: BLE001 - anything symengine cannot hold goes through sympy
+            return [se.sympify(sp.sympify(e).xreplace(self.safe)) for e in exprs]
 
 
-def _function(name, exprs, printer, indices=None):
-    """Source of one function writing exprs into out (at indices, or 0..n-1), with CSE."""
+def _function(name, exprs, syms: _Symbols):
+    """Source of one function writing the (symengine) exprs into out[0..n-1], with CSE."""
     lines = [f"def {name}(t, x, z, p, u, out):"]
-    exprs = [sp.sympify(e) for e in exprs]
+    printer = _Printer(dict(syms.names))
     if exprs:
-        repl, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("_c"), optimizations=None)
-        for sym, val in repl:
-            printer._names[sym] = str(sym)
-            lines.append(f"    {sym} = {printer.doprint(val)}")
+        repl, reduced = se.cse(list(exprs))
+        for k, (sym, val) in enumerate(repl):
+            printer._names[str(sym)] = f"_c{k}"
+            lines.append(f"    _c{k} = {printer.doprint(_to_sympy(val))}")
         for k, e in enumerate(reduced):
-            idx = k if indices is None else indices[k]
-            lines.append(f"    out[{idx}] = {printer.doprint(e)}")
+            lines.append(f"    out[{k}] = {printer.doprint(_to_sympy(e))}")
     lines.append("    return out")
     return "\n".join(lines)
 
 
+def _to_sympy(e):
+    out = e._sympy_() if hasattr(e, "_sympy_") else sp.sympify(e)
+    if out.has(sp.Eq):   # symengine's CSE writes a shared condition c as Eq(c, True)
+        out = out.replace(lambda q: isinstance(q, sp.Eq) and q.rhs is sp.true, lambda q: q.lhs)
+    return out
+
+
 def _sparse_partials(exprs, wrt):
-    """Structural non-zeros of d exprs / d wrt: rows, cols, values."""
+    """Structural non-zeros of d exprs / d wrt (symengine expressions): rows, cols, values."""
     pos = {s: j for j, s in enumerate(wrt)}
     rows, cols, vals = [], [], []
     for i, e in enumerate(exprs):
-        for s in sorted(e.free_symbols & set(pos), key=lambda s: pos[s]):
-            d = sp.diff(e, s)
+        for s in sorted((q for q in e.free_symbols if q in pos), key=lambda q: pos[q]):
+            d = e.diff(s)
             if d != 0:
                 rows.append(i)
                 cols.append(pos[s])
@@ -103,34 +133,29 @@ def _sparse_partials(exprs, wrt):
 
 def generate(sys_):
     """Return (source, metadata) for a SymbolicSystem."""
-    printer = _Printer(_arg_names(sys_))
-    x, z, u = sys_.states, sys_.z, sys_.inputs
+    syms = _Symbols(sys_)
+    S = syms.safe
+    x = [S[s] for s in sys_.states]
+    z = [S[s] for s in sys_.z]
+    u = [S[s] for s in sys_.inputs]
+    f, g = syms.convert(sys_.f), syms.convert(sys_.g)
     parts = ["import math", "import numpy as np", ""]
     meta = {}
-    parts.append(_function("rhs", sys_.f, printer))
-    fr, fc, fv = _sparse_partials(sys_.f, x)
-    meta["fx_pattern"] = (fr, fc)
-    parts.append(_function("f_x", fv, printer))
-    gz_r, gz_c, gz_v = _sparse_partials(sys_.g, z)
-    gx_r, gx_c, gx_v = _sparse_partials(sys_.g, x)
-    fz_r, fz_c, fz_v = _sparse_partials(sys_.f, z)
-    meta.update(gz_pattern=(gz_r, gz_c), gx_pattern=(gx_r, gx_c), fz_pattern=(fz_r, fz_c))
-    parts.append(_function("g", sys_.g, printer))
-    parts.append(_function("g_z", gz_v, printer))
-    parts.append(_function("g_x", gx_v, printer))
-    parts.append(_function("f_z", fz_v, printer))
-    fu_r, fu_c, fu_v = _sparse_partials(sys_.f, u)
-    gu_r, gu_c, gu_v = _sparse_partials(sys_.g, u)
-    meta.update(fu_pattern=(fu_r, fu_c), gu_pattern=(gu_r, gu_c))
-    parts.append(_function("f_u", fu_v, printer))
-    parts.append(_function("g_u", gu_v, printer))
+    parts.append(_function("rhs", f, syms))
+    for key, fname, exprs, wrt in (("fx_pattern", "f_x", f, x), ("gz_pattern", "g_z", g, z),
+                                   ("gx_pattern", "g_x", g, x), ("fz_pattern", "f_z", f, z),
+                                   ("fu_pattern", "f_u", f, u), ("gu_pattern", "g_u", g, u)):
+        r, c, v = _sparse_partials(exprs, wrt)
+        meta[key] = (r, c)
+        parts.append(_function(fname, v, syms))
+    parts.append(_function("g", g, syms))
     obs_names = list(sys_.observed)
-    parts.append(_function("observed", [sys_.observed[n] for n in obs_names], printer))
+    parts.append(_function("observed", syms.convert([sys_.observed[n] for n in obs_names]), syms))
     meta["observed_names"] = obs_names
-    parts.append(_function("zero_crossings", sys_.zero_crossings, printer))
-    parts.append(_function("when_conditions", [w.condition for w in sys_.whens], printer))
+    parts.append(_function("zero_crossings", syms.convert(sys_.zero_crossings), syms))
+    parts.append(_function("when_conditions", syms.convert([w.condition for w in sys_.whens]), syms))
     flat_reinit = [v for w in sys_.whens for _, v in w.reinit]
-    parts.append(_function("reinit_values", flat_reinit, printer))
+    parts.append(_function("reinit_values", syms.convert(flat_reinit), syms))
     meta["reinit_targets"] = [[sys_.states.index(s) for s, _ in w.reinit] for w in sys_.whens]
     return "\n\n".join(parts) + "\n", meta
 

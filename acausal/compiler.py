@@ -289,12 +289,13 @@ class _StructSystem:
     def numeric_jacobian(self, rows, cols, values):
         import numpy as np
         jac = np.zeros((len(rows), len(cols)))
+        col = {self.variables[v]: j for j, v in enumerate(cols)}
         for i, e in enumerate(rows):
             expr = self.equations[e]
-            for j, v in enumerate(cols):
-                dv = sp.diff(expr, self.variables[v])
+            for s in expr.free_symbols & set(col):
+                dv = sp.diff(expr, s)
                 if dv != 0:
-                    jac[i, j] = float(dv.xreplace(values).evalf())
+                    jac[i, col[s]] = float(dv.xreplace(values).evalf())
         return jac
 
 
@@ -340,6 +341,25 @@ def _input_value_at(src, t):
 
 
 def _linear_solution(expr, v):
+    """v from expr == 0 when expr is linear in v (with a coefficient free of v), else None."""
+    terms = expr.args if expr.is_Add else (expr,)
+    coef, rest, simple = [], [], True
+    for term in terms:          # fast path: every term is v times factors free of v, or free of v
+        if term == v:
+            coef.append(sp.S.One)
+        elif term.is_Mul and v in term.args:
+            others = [a for a in term.args if a != v]
+            if any(a.has(v) for a in others):
+                simple = False
+                break
+            coef.append(sp.Mul(*others))
+        elif term.has(v):
+            simple = False
+            break
+        else:
+            rest.append(term)
+    if simple and coef:
+        return -sp.Add(*rest) / sp.Add(*coef)
     coef = sp.diff(expr, v)
     if coef == 0 or coef.has(v):
         return None

@@ -29,6 +29,11 @@ class Der(sp.Function):
         return None
 
 
+def Eq(lhs, rhs):  # noqa: N802 - mirrors sympy.Eq
+    """An equation lhs == rhs, built without sympy's attempt to decide it (much faster than sp.Eq)."""
+    return sp.Eq(lhs, rhs, evaluate=False)
+
+
 def der(arg):
     """Time derivative of a variable, an expression of variables, or a vector of them."""
     if isinstance(arg, sp.MatrixBase):
@@ -132,5 +137,5 @@ class Output(Variable):
     kind = "output"
 
 
-__all__ = ["Declaration", "Parameter", "Variable", "Potential", "Flow", "Input", "Output", "der", "Der",
+__all__ = ["Declaration", "Parameter", "Variable", "Potential", "Flow", "Input", "Output", "der", "Der", "Eq",
            "time", "ModelError"]

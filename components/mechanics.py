@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from acausal import Component, Input, Output, Parameter, Variable, der
+from acausal import Component, Eq, Input, Output, Parameter, Variable, der
 
 from .interfaces import Flange
 
@@ -20,7 +20,7 @@ class Fixed(Component):
     flange = Flange()
 
     def equations(self):
-        return [sp.Eq(self.flange.s, self.s0)]
+        return [Eq(self.flange.s, self.s0)]
 
 
 class Mass(Component):
@@ -33,9 +33,9 @@ class Mass(Component):
     flange = Flange()
 
     def equations(self):
-        return [sp.Eq(der(self.s), self.v),
-                sp.Eq(self.m * der(self.v), self.flange.f + self.m * self.g),
-                sp.Eq(self.flange.s, self.s)]
+        return [Eq(der(self.s), self.v),
+                Eq(self.m * der(self.v), self.flange.f + self.m * self.g),
+                Eq(self.flange.s, self.s)]
 
 
 class PartialCompliant(Component):
@@ -47,7 +47,7 @@ class PartialCompliant(Component):
     f = Variable(0.0, unit="N", doc="tension: force pulling the flanges together (into b, along +s)")
 
     def compliant_equations(self):
-        return [sp.Eq(self.s_rel, self.b.s - self.a.s), sp.Eq(self.b.f, self.f), sp.Eq(self.a.f, -self.f)]
+        return [Eq(self.s_rel, self.b.s - self.a.s), Eq(self.b.f, self.f), Eq(self.a.f, -self.f)]
 
 
 class Spring(PartialCompliant):
@@ -57,7 +57,7 @@ class Spring(PartialCompliant):
     s_rel0 = Parameter(0.0, unit="m", doc="unstretched length")
 
     def equations(self):
-        return self.compliant_equations() + [sp.Eq(self.f, self.c * (self.s_rel - self.s_rel0))]
+        return self.compliant_equations() + [Eq(self.f, self.c * (self.s_rel - self.s_rel0))]
 
 
 class Damper(PartialCompliant):
@@ -66,7 +66,7 @@ class Damper(PartialCompliant):
     d = Parameter(1.0, unit="N.s/m", doc="damping coefficient")
 
     def equations(self):
-        return self.compliant_equations() + [sp.Eq(self.f, self.d * der(self.s_rel))]
+        return self.compliant_equations() + [Eq(self.f, self.d * der(self.s_rel))]
 
 
 class SpringDamper(PartialCompliant):
@@ -78,7 +78,7 @@ class SpringDamper(PartialCompliant):
 
     def equations(self):
         return self.compliant_equations() + [
-            sp.Eq(self.f, self.c * (self.s_rel - self.s_rel0) + self.d * der(self.s_rel))]
+            Eq(self.f, self.c * (self.s_rel - self.s_rel0) + self.d * der(self.s_rel))]
 
 
 class Stop(PartialCompliant):
@@ -94,7 +94,7 @@ class Stop(PartialCompliant):
     def equations(self):
         pen = self.gap - self.s_rel
         force = sp.Piecewise((-(self.c * pen - self.d * der(self.s_rel)), pen > 0), (0, True))
-        return self.compliant_equations() + [sp.Eq(self.f, force)]
+        return self.compliant_equations() + [Eq(self.f, force)]
 
 
 class _Source(Component):
@@ -114,7 +114,7 @@ class Position(_Source):
     u = Input(0.0, unit="m", doc="prescribed position (when given as a table or callable)")
 
     def equations(self):
-        return [sp.Eq(self.flange.s, self.u)]
+        return [Eq(self.flange.s, self.u)]
 
 
 class Force(_Source):
@@ -123,7 +123,7 @@ class Force(_Source):
     u = Input(0.0, unit="N", doc="prescribed force (when given as a table or callable)")
 
     def equations(self):
-        return [sp.Eq(self.flange.f, -self.u)]
+        return [Eq(self.flange.f, -self.u)]
 
 
 class PositionSensor(Component):
@@ -133,7 +133,7 @@ class PositionSensor(Component):
     y = Output(0.0, unit="m", doc="measured position")
 
     def equations(self):
-        return [sp.Eq(self.y, self.flange.s), sp.Eq(self.flange.f, 0)]
+        return [Eq(self.y, self.flange.s), Eq(self.flange.f, 0)]
 
 
 class ForceSensor(Component):
@@ -144,4 +144,4 @@ class ForceSensor(Component):
     y = Output(0.0, unit="N", doc="force from a to b")
 
     def equations(self):
-        return [sp.Eq(self.a.s, self.b.s), sp.Eq(self.a.f + self.b.f, 0), sp.Eq(self.y, self.a.f)]
+        return [Eq(self.a.s, self.b.s), Eq(self.a.f + self.b.f, 0), Eq(self.y, self.a.f)]

@@ -83,12 +83,31 @@ def dummy_derivatives(system, jacobian_at_start):
         h = [e for e in g if e in pre_eq]
         if not h:
             break
-        cols = sorted({v for e in h for v in system.incidence[e]} & set(z))
-        chosen = _select_columns(system, h, cols, jacobian_at_start)
+        zset = set(z)
+        chosen = []
+        for rows, cols in _coupled_parts(system, h, zset):   # independent sub-blocks, each small
+            chosen += _select_columns(system, rows, cols, jacobian_at_start)
         dummies.update(chosen)
         g = [pre_eq[e] for e in h]
         z = [pre_var[v] for v in chosen if v in pre_var]
     return dummies
+
+
+def _coupled_parts(system, rows, zset):
+    """Split rows and their candidate columns into independent groups (connected components)."""
+    import networkx as nx
+    g = nx.Graph()
+    for e in rows:
+        g.add_node(("e", e))
+        for v in system.incidence[e] & zset:
+            g.add_edge(("e", e), ("v", v))
+    parts = []
+    for comp in nx.connected_components(g):
+        r = sorted(k for kind, k in comp if kind == "e")
+        c = sorted(k for kind, k in comp if kind == "v")
+        if r:
+            parts.append((r, c))
+    return parts
 
 
 def _select_columns(system, rows, cols, jacobian_at_start):
