@@ -1,0 +1,26 @@
+"""Core issues met while writing the pneumatic components (minimal reproductions, xfail until fixed)."""
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from acausal import Component, Parameter, Variable, der
+
+
+class SqrtInInactiveBranch(Component):
+    """dx/dt = sqrt(1 - x) only while x < 1, else 0; starts in the inactive region x = 2."""
+
+    k = Parameter(1.0)
+    x = Variable(2.0)
+
+    def equations(self):
+        return [sp.Eq(der(self.x), sp.Piecewise((self.k * sp.sqrt(1 - self.x), self.x < 1), (0, True)))]
+
+
+@pytest.mark.xfail(strict=False, reason="codegen CSE hoists sqrt() of an inactive Piecewise branch out of "
+                   "the conditional, so math.sqrt of a negative number raises 'math domain error' (in the "
+                   "Jacobian f_x). components/pneumatics.py works around it with (f**2 + 1e-30)**(1/4).")
+def test_piecewise_inactive_branch_is_not_evaluated():
+    cm = SqrtInInactiveBranch(name="sqrt_branch").compile()
+    res = cm.simulate(1.0)
+    assert np.allclose(res["x"], 2.0)
