@@ -8,13 +8,13 @@ from acausal import Component, Parameter, Variable, der
 
 
 class SqrtInInactiveBranch(Component):
-    """dx/dt = sqrt(1 - x) only while x < 1, else 0; starts in the inactive region x = 2."""
+    """dx/dt = k sqrt(1 - x) + sqrt(1 - x)^3 only while x < 1, else 0; starts in the inactive region x = 2."""
 
     k = Parameter(1.0)
     x = Variable(2.0)
 
     def equations(self):
-        return [sp.Eq(der(self.x), sp.Piecewise((self.k * sp.sqrt(1 - self.x), self.x < 1), (0, True)))]
+        return [sp.Eq(der(self.x), sp.Piecewise((self.k * sp.sqrt(1 - self.x) + sp.sqrt(1 - self.x) ** 3, self.x < 1), (0, True)))]
 
 
 @pytest.mark.xfail(strict=False, reason="codegen CSE hoists sqrt() of an inactive Piecewise branch out of "
