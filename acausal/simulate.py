@@ -50,8 +50,8 @@ def simulate(model, t_end, *, t0=0.0, params=None, start=None, inputs=None, meth
     | callable(t)}; method: BDF, Radau, LSODA (implicit, with the analytic Jacobian), RK45, RK23, DOP853;
     interval (s) or n_out (count) or t_eval (array) choose the output times (event times are added).
     """
-    if method not in METHODS:
-        raise SimulationError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
+    if method not in METHODS and method != "CVODE":
+        raise SimulationError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}, CVODE")
     if not t_end > t0:
         raise SimulationError(f"t_end ({t_end}) must be greater than t0 ({t0})")
     p = np.concatenate([model.parameter_vector(params), np.zeros(model.n_modes)])
@@ -76,6 +76,8 @@ def simulate(model, t_end, *, t0=0.0, params=None, start=None, inputs=None, meth
         out_x.append(x.copy())
         out_p.append(p.copy())
         k_eval += 1
+    if method == "CVODE":
+        return _simulate_cvode(model, state, ins, t0, t_end, x, t_eval, rtol, atol, max_step, p, n_params)
     bar = _Progress(progress, t0, t_end)
     t = t0
     events = []
@@ -162,6 +164,44 @@ def simulate(model, t_end, *, t0=0.0, params=None, start=None, inputs=None, meth
         k_eval += 1
     return Result.from_run(model, np.array(out_t), np.array(out_x), np.array(out_p), ins, events,
                            z_guess=state.z)
+
+
+def _simulate_cvode(model, state, ins, t0, t_end, x, t_eval, rtol, atol, max_step, p, n_params):
+    from .sundials import integrate
+    events = []
+    p_log = []
+
+    def on_event(t_ev, x_ev, k):
+        u = ins(t_ev)
+        if k < model.n_modes:
+            p[n_params + k] = 1.0 - p[n_params + k]
+            origin = model.meta["zero_crossing_origins"][k]
+        else:
+            w = k - model.n_modes
+            vals = model.fns["reinit_values"](t_ev, x_ev, state.z, p, u, np.empty(len(_all_targets(model))))
+            pos = 0
+            for j, targets in enumerate(model.meta["reinit_targets"]):
+                for s in targets:
+                    if j == w:
+                        x_ev[s] = vals[pos]
+                    pos += 1
+            origin = model.meta["when_origins"][w]
+        events.append((t_ev, origin))
+        p_log.append((t_ev, p.copy()))
+        _check_chattering(events, 1e-9 * max(abs(t_end - t0), 1.0), 100000)
+        state.z = model.solve_z(t_ev, x_ev, p, u, state.z)
+        return x_ev
+
+    p_start = p.copy()
+    times, xs = integrate(state, model, t0, t_end, x, t_eval, rtol, atol, max_step, p, n_params, on_event)
+    ps = np.empty((len(times), len(p)))
+    for k, tk in enumerate(times):   # the discrete state in force at each output time
+        cur = p_start
+        for t_ev, pv in p_log:
+            if t_ev < tk or (t_ev == tk and k > 0 and times[k - 1] == tk):
+                cur = pv
+        ps[k] = cur
+    return Result.from_run(model, times, xs, ps, ins, events, z_guess=state.z)
 
 
 def _all_targets(model):

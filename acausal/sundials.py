@@ -1,0 +1,68 @@
+"""SUNDIALS CVODE (through scikit-sundae, the 'fast' extra) behind the same ``simulate`` call.
+
+The generated right-hand side and the analytic Jacobian are handed to CVODE's BDF with a dense
+linear solver. Zero-crossing relations and when-clauses are CVODE root functions: at each root the
+integration stops, the discrete state changes, and CVODE restarts.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .model import SimulationError
+
+
+def integrate(state, model, t0, t_end, x, t_eval, rtol, atol, max_step, p, n_params, on_event):
+    """Advance with CVODE from t0 to t_end; returns (times, states) at t_eval plus event points."""
+    try:
+        from sksundae.cvode import CVODE
+    except ImportError as exc:
+        raise ImportError("method='CVODE' needs scikit-sundae: pip install 'acausal[fast]'") from exc
+    n = model.n_states
+    n_ev = model.n_modes + len(model.meta["when_directions"])
+
+    def rhs(t, y, yp):
+        yp[:] = state.rhs(t, np.asarray(y))
+
+    def jac(t, y, yp, JJ):
+        JJ[:, :] = state.jac(t, np.asarray(y)).toarray()
+
+    def events(t, y, out):
+        yy = np.asarray(y)
+        if model.n_modes:
+            out[: model.n_modes] = state.crossings(t, yy)
+        if n_ev > model.n_modes:
+            out[model.n_modes:] = state.when_values(t, yy)
+
+    events.terminal = [True] * n_ev
+    events.direction = [0] * model.n_modes + list(model.meta["when_directions"])
+    times, states = [], []
+    t = t0
+    while t < t_end:
+        opts = dict(method="BDF", rtol=rtol, atol=atol, jacfn=jac, max_num_steps=100000)
+        if np.isfinite(max_step):
+            opts["max_step"] = max_step
+        if n_ev:
+            opts.update(eventsfn=events, num_events=n_ev)
+        grid = np.concatenate([[t], t_eval[(t_eval > t) & (t_eval < t_end)], [t_end]])
+        solver = CVODE(rhs, **opts)
+        sol = solver.solve(grid, x)
+        if not sol.success and sol.status < 0:
+            raise SimulationError(f"CVODE failed at t={float(sol.t[-1]):.8g} s: {sol.message}")
+        keep = sol.t > t if times else sol.t >= t
+        times.extend(sol.t[keep])
+        states.extend(sol.y[keep])
+        t_last = float(sol.t[-1])
+        x = np.array(sol.y[-1], dtype=float)
+        if getattr(sol, "t_events", None) is not None and len(sol.t_events) and t_last < t_end:
+            which = np.flatnonzero(np.asarray(sol.i_events)[-1])
+            t_ev = float(np.asarray(sol.t_events).ravel()[-1])
+            x = on_event(t_ev, np.array(sol.y_events[-1], dtype=float), int(which[0]))
+            times.append(t_ev)
+            states.append(x.copy())
+            t = t_ev
+            continue
+        t = t_last
+        if t_last < t_end:
+            raise SimulationError(f"CVODE stopped at t={t_last:.8g} s: {sol.message}")
+    return np.array(times), np.array(states).reshape(-1, n)
