@@ -17,7 +17,8 @@ import sympy as sp
 
 os.environ.setdefault("ACAUSAL_CACHE_DIR", tempfile.mkdtemp(prefix="acausal-bench-"))
 
-from acausal import Component, Eq, Parameter, Variable, connect, der, time as t_sym  # noqa: E402
+from acausal import Component, Eq, Parameter, Variable, der  # noqa: E402
+from acausal import time as t_sym
 from acausal.regularize import smooth_root  # noqa: E402
 from components.interfaces import Flange  # noqa: E402
 from components.mechanics import Mass, PartialCompliant, Position  # noqa: E402
@@ -177,9 +178,10 @@ def main():
 
 
 def _casadi():
-    import casadi as ca
     import importlib.util
     import pathlib
+
+    import casadi as ca
     path = pathlib.Path(__file__).resolve().parents[2] / "shared" / "benchmarks" / "chain_reference.py"
     spec = importlib.util.spec_from_file_location("chain_reference", path)
     ref = importlib.util.module_from_spec(spec)
