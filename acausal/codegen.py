@@ -26,7 +26,7 @@ from sympy.printing.pycode import PythonCodePrinter
 
 from .declare import time
 
-GENERATOR_VERSION = "2"
+GENERATOR_VERSION = "3"
 
 
 class _Printer(PythonCodePrinter):
@@ -54,12 +54,19 @@ class _Printer(PythonCodePrinter):
     def _print_BooleanFalse(self, expr):
         return "False"
 
+    # CSE may hoist a sub-expression of an inactive Piecewise branch out of its conditional, so
+    # functions with a restricted domain print as numpy's, which give nan there instead of raising.
+    def _print_log(self, expr):
+        return f"np.log({self._print(expr.args[0])})"
+
     def _print_Pow(self, expr, rational=False):
         base, exp = expr.args
         if exp == sp.S.Half:
-            return f"math.sqrt({self._print(base)})"
+            return f"np.sqrt({self._print(base)})"
         if exp == -sp.S.Half:
-            return f"(1.0/math.sqrt({self._print(base)}))"
+            return f"(1.0/np.sqrt({self._print(base)}))"
+        if exp.is_Rational and not exp.is_Integer:
+            return f"np.power({self._print(base)}, {float(exp)!r})"
         if exp.is_Integer and 1 < abs(int(exp)) <= 4:
             b = self.parenthesize(base, 100)
             prod = "*".join([b] * abs(int(exp)))

@@ -1,7 +1,6 @@
 """Core issues met while writing the pneumatic components (minimal reproductions, xfail until fixed)."""
 
 import numpy as np
-import pytest
 import sympy as sp
 
 from acausal import Component, Parameter, Variable, der
@@ -17,9 +16,7 @@ class SqrtInInactiveBranch(Component):
         return [sp.Eq(der(self.x), sp.Piecewise((self.k * sp.sqrt(1 - self.x) + sp.sqrt(1 - self.x) ** 3, self.x < 1), (0, True)))]
 
 
-@pytest.mark.xfail(strict=False, reason="codegen CSE hoists sqrt() of an inactive Piecewise branch out of "
-                   "the conditional, so math.sqrt of a negative number raises 'math domain error' (in the "
-                   "Jacobian f_x). components/pneumatics.py works around it with (f**2 + 1e-30)**(1/4).")
+# fixed: restricted-domain functions print as numpy's (nan in an inactive branch, never an exception)
 def test_piecewise_inactive_branch_is_not_evaluated():
     cm = SqrtInInactiveBranch(name="sqrt_branch").compile()
     res = cm.simulate(1.0)
