@@ -13,7 +13,8 @@ class SqrtInInactiveBranch(Component):
     x = Variable(2.0)
 
     def equations(self):
-        return [sp.Eq(der(self.x), sp.Piecewise((self.k * sp.sqrt(1 - self.x) + sp.sqrt(1 - self.x) ** 3, self.x < 1), (0, True)))]
+        active = self.k * sp.sqrt(1 - self.x) + sp.sqrt(1 - self.x) ** 3
+        return [sp.Eq(der(self.x), sp.Piecewise((active, self.x < 1), (0, True)))]
 
 
 # fixed: restricted-domain functions print as numpy's (nan in an inactive branch, never an exception)
