@@ -20,11 +20,20 @@ from __future__ import annotations
 import sympy as sp
 
 from acausal import Component, Output, Parameter, Variable, connect, der
-from acausal.regularize import smooth_abs
 
 from .interfaces import Flange, PneumaticPort
 from .mechanics import PartialCompliant
 from .pneumatics import P_ATM, R_AIR, T_REF, Orifice, PartialGasVolume, Reservoir
+
+
+def upper_abs(x, eps):
+    """|x| rounded from above within |x| < eps: sqrt(x^2 + eps^2) (>= |x|, error eps^2/(2|x|)).
+
+    Shared regularisation of the friction laws here. Unlike acausal.regularize.smooth_abs (which lies
+    below |x|), it keeps the Dahl force inside |F| <= F_c and its error at the turning points of a
+    cycle is second order in eps (smooth_abs overshoots F_c by ~eps/|v|, 0.1 % of the lateral secant).
+    """
+    return sp.sqrt(x ** 2 + eps ** 2)
 
 
 def dahl_rate(F, v, F_c, x_f, v_eps):
@@ -34,7 +43,7 @@ def dahl_rate(F, v, F_c, x_f, v_eps):
     F = F_c (1 - 2 exp(-(x - x_r)/x_f)) whatever the test frequency (friction keeps its full value at
     the turning points, unlike F_c tanh(v/v_s)).
     """
-    return (F_c / x_f) * (v - smooth_abs(v, v_eps) * F / F_c)
+    return (F_c / x_f) * (v - upper_abs(v, v_eps) * F / F_c)
 
 
 # ---------------------------------------------------------------------------------------------------
@@ -150,7 +159,7 @@ class EmergencySpring(_RelativeMotion, Component):
         Fmax = self.mu * N + self.F_eps
         eqs = [sp.Eq(self.pen, pen), sp.Eq(self.fz, N)]
         for F, v, f in ((self.Fsx, self.vx, self.fx), (self.Fsy, self.vy, self.fy)):
-            rate = sp.Piecewise((self.k_y * (v - smooth_abs(v, self.v_eps) * F / Fmax), contact),
+            rate = sp.Piecewise((self.k_y * (v - upper_abs(v, self.v_eps) * F / Fmax), contact),
                                 (-F / self.tau_free, True))
             eqs += [sp.Eq(der(F), rate), sp.Eq(f, -F)]
         return eqs
