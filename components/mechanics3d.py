@@ -51,12 +51,29 @@ def rotation_matrix(q):
     The homogeneous form divided by |q|^2 is an exact rotation for any non-zero q, so a slow numerical
     drift of the quaternion's norm never distorts the body (the norm itself is conserved by the
     kinematic equation and has no effect on the physics)."""
+    Rh, n = _rotation_h(q)
+    return Rh / n
+
+
+def _rotation_h(q):
     w, x, y, z = _vec(q)
     n = w**2 + x**2 + y**2 + z**2
     return sp.Matrix([
         [w**2 + x**2 - y**2 - z**2, 2 * (x * y - w * z), 2 * (x * z + w * y)],
         [2 * (x * y + w * z), w**2 - x**2 + y**2 - z**2, 2 * (y * z - w * x)],
-        [2 * (x * z - w * y), 2 * (y * z + w * x), w**2 - x**2 - y**2 + z**2]]) / n
+        [2 * (x * z - w * y), 2 * (y * z + w * x), w**2 - x**2 - y**2 + z**2]]), n
+
+
+def rotate(q, vec):
+    """R(q) vec, with the division by |q|^2 applied once (smaller inlined expressions)."""
+    Rh, n = _rotation_h(q)
+    return (Rh * _vec(vec)) * (1 / n)
+
+
+def rotate_back(q, vec):
+    """R(q)^T vec: a world vector resolved in the frame's axes."""
+    Rh, n = _rotation_h(q)
+    return (Rh.T * _vec(vec)) * (1 / n)
 
 
 def quat_from_cardan(roll, pitch, yaw):
@@ -290,7 +307,8 @@ class RigidBody(_Mech3D):
     m = Parameter(1.0, unit="kg", doc="mass")
     I = Parameter([1.0, 1.0, 1.0], unit="kg.m2", shape=3, doc="moments of inertia Ixx, Iyy, Izz (body axes, CoM)")
     I_prod = Parameter([0.0, 0.0, 0.0], unit="kg.m2", shape=3,
-                       doc="products of inertia Ixy, Ixz, Iyz (tensor entries, body axes, CoM)")
+                       doc="products of inertia Ixy, Ixz, Iyz (tensor entries, body axes, CoM); free "
+                           "parameters only with full_inertia=True, else bound to zero")
     g = Parameter([0.0, 0.0, -9.81], unit="m/s2", shape=3, doc="gravity acceleration in world axes")
     r = Variable(0.0, unit="m", shape=3, doc="position of the centre of mass, world axes")
     v = Variable(0.0, unit="m/s", shape=3, doc="velocity of the centre of mass, world axes")
@@ -299,12 +317,12 @@ class RigidBody(_Mech3D):
     frame = Frame()
     _marker_names: tuple = ()
 
-    def __new__(cls, name=None, markers=None, shape=None, **modifiers):
+    def __new__(cls, name=None, markers=None, shape=None, full_inertia=None, **modifiers):
         if markers:
             cls = _marker_class(cls, tuple(markers))
         return super().__new__(cls)
 
-    def __init__(self, name=None, markers=None, shape=None, **modifiers):
+    def __init__(self, name=None, markers=None, shape=None, full_inertia=None, **modifiers):
         markers = dict(markers or {})
         for n, off in markers.items():
             if not n.isidentifier() or n in RigidBody._declarations or n in ("frame",):
@@ -313,6 +331,9 @@ class RigidBody(_Mech3D):
                 raise ModelError(f"RigidBody marker '{n}': offset needs three coordinates, got {off!r}")
         super().__init__(name, **{f"{n}_offset": list(off) for n, off in markers.items()}, **modifiers)
         self.shape = _check_shape(shape)
+        if full_inertia is None:
+            full_inertia = "I_prod" in modifiers and any(float(v) != 0 for v in modifiers["I_prod"])
+        self.full_inertia = bool(full_inertia)
 
     def _driving_frames(self):
         return ("frame",) + tuple(self._marker_names)
@@ -327,26 +348,33 @@ class RigidBody(_Mech3D):
         J = self.inertia()
         return J.adjugate() / J.det()
 
+    def bindings(self):
+        if self.full_inertia:
+            return {}
+        return {p: 0 for p in self.I_prod}
+
     def frame_equations(self):
-        R = rotation_matrix(self.q)
-        w_world = R * self.w
+        # Written to keep the inlined expressions small (the compiler substitutes every explicit
+        # solution into the right-hand side): marker velocities as v + R (w x c), torques resolved in
+        # body axes as c x (R^T f) rather than R^T ((R c) x f), the 1/|q|^2 of R applied once.
+        q = self.q
         force = self.frame.f + self.m * self.g
-        torque = self.frame.t
+        tau = rotate_back(q, self.frame.t)
         eqs = []
+        w_world = rotate(q, self.w)
         for n in self._marker_names:
             mk = getattr(self, n)
-            c = R * getattr(self, f"{n}_offset")
+            c = getattr(self, f"{n}_offset")
             force += mk.f
-            torque += mk.t + cross(c, mk.f)
-            eqs += [sp.Eq(mk.r, self.r + c), sp.Eq(mk.q, self.q), sp.Eq(mk.v, self.v + cross(w_world, c)),
-                    sp.Eq(mk.w, w_world)]
+            tau += rotate_back(q, mk.t) + cross(c, rotate_back(q, mk.f))
+            eqs += [sp.Eq(mk.r, self.r + rotate(q, c)), sp.Eq(mk.q, q),
+                    sp.Eq(mk.v, self.v + rotate(q, cross(self.w, c))), sp.Eq(mk.w, w_world)]
         J = self.inertia()
-        tau_body = R.T * torque - cross(self.w, J * self.w)
         eqs += [sp.Eq(der(self.r), self.v),
                 sp.Eq(der(self.v), force / self.m),
-                sp.Eq(der(self.q), quat_mul(self.q, [0, self.w[0], self.w[1], self.w[2]]) / 2),
-                sp.Eq(der(self.w), self._inverse_inertia() * tau_body),
-                sp.Eq(self.frame.r, self.r), sp.Eq(self.frame.q, self.q), sp.Eq(self.frame.v, self.v),
+                sp.Eq(der(q), quat_mul(q, [0, self.w[0], self.w[1], self.w[2]]) / 2),
+                sp.Eq(der(self.w), self._inverse_inertia() * (tau - cross(self.w, J * self.w))),
+                sp.Eq(self.frame.r, self.r), sp.Eq(self.frame.q, q), sp.Eq(self.frame.v, self.v),
                 sp.Eq(self.frame.w, w_world)]
         return eqs
 
@@ -392,7 +420,7 @@ class PointSpringDamper(_TwoFrames):
     def frame_equations(self):
         delta = self.b.r - self.a.r
         e = delta / self.L
-        L_dot = (e.T * (self.b.v - self.a.v))[0]
+        L_dot = (delta.T * (self.b.v - self.a.v))[0] / self.L
         fv = self.f * e                                   # force the element applies to a (towards b)
         return [sp.Eq(self.L, sp.sqrt((delta.T * delta)[0])),
                 sp.Eq(self.f, self.c * (self.L - self.L0) + self.d * L_dot),
