@@ -47,9 +47,8 @@ def nozzle_psi(r, kappa, choke=True):
     """Flow function of the isentropic nozzle, sqrt(r^(2/k) - r^((k+1)/k)), constant below r_cr."""
     f = r ** (2 / kappa) - r ** ((kappa + 1) / kappa)
     # sqrt(f) written as (f^2 + 1e-30)^(1/4): equal to sqrt(f) wherever the branch is used (f > 0), and
-    # finite for r > 1. Workaround for the core's code generator, which hoists common subexpressions
-    # out of Piecewise branches and so evaluates sqrt(f) of the inactive branch (math domain error);
-    # see tests/acausal/test_core_issues_pneumatic.py.
+    # finite for r > 1, where the branch is inactive but may still be evaluated (the code generator
+    # hoists common subexpressions out of Piecewise branches; tests/acausal/test_core_issues_pneumatic.py).
     sub = (f ** 2 + 1e-30) ** sp.Rational(1, 4)
     if not choke:
         return sub

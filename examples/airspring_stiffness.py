@@ -1,6 +1,6 @@
 """Air-spring stiffness figures like the paper's, from the component model and the reference rigs.
 
-Run:  python examples/airspring_stiffness.py [--out DIR] [--quick]
+Run:  python examples/airspring_stiffness.py [DIR] [--out DIR] [--quick]
 
 Writes to DIR (default ./out):
   load_displacement.png       vertical and lateral load-displacement loops at AW0 (56 kN) and AW3 (122.5 kN)
@@ -43,7 +43,8 @@ def run(out="out", quick=False):
 
 if __name__ == "__main__":
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", default="out")
-    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("dir", nargs="?", default=None, help="output folder (same as --out)")
+    ap.add_argument("--out", default="out", help="output folder (default ./out)")
+    ap.add_argument("--quick", action="store_true", help="fewer frequencies and amplitudes")
     a = ap.parse_args()
-    run(a.out, a.quick)
+    run(a.dir or a.out, a.quick)

@@ -10,7 +10,8 @@ import sympy as sp
 from acausal import Component, connect, time
 from components.airspring import AirSpring, BalloonFriction
 from components.mechanics import Fixed, Position
-from vehicles.metro_airspring_data import LOAD_AW0, LOAD_AW3, METRO_AIRSPRING as D
+from vehicles.metro_airspring_data import LOAD_AW0, LOAD_AW3
+from vehicles.metro_airspring_data import METRO_AIRSPRING as D
 from vehicles.rigs import compiled_rig, dynamic_stiffness, spring_params, three_parameter_model
 
 

@@ -11,7 +11,8 @@ import pytest
 import acausal.model
 from vehicles import rigs
 from vehicles.cli import RIG_COMMANDS, main
-from vehicles.metro_airspring_data import LOAD_AW0, METRO_AIRSPRING as D, stiffness_targets
+from vehicles.metro_airspring_data import LOAD_AW0, stiffness_targets
+from vehicles.metro_airspring_data import METRO_AIRSPRING as D
 
 
 @pytest.fixture(scope="module")
