@@ -7,8 +7,7 @@ import pytest
 import sympy as sp
 
 from acausal import Component, ModelError, time
-from components.mechanics3d import (BumpStop, Bushing, FixedFrame, PointSpringDamper, PrescribedMotion,
-                                    RigidBody, World)
+from components.mechanics3d import BumpStop, Bushing, FixedFrame, PointSpringDamper, PrescribedMotion, RigidBody, World
 
 
 def _rot(q):
@@ -243,3 +242,77 @@ def test_visual_declaration_fits_result_names():
         assert f"{vis[0].frame}.q[{k}]" in res.names
     # quaternion after a rotation about z by angle w t: (cos(wt/2), 0, 0, sin(wt/2))
     assert res["body.q[3]"][-1] == pytest.approx(np.sin(0.05), rel=1e-5)
+
+
+# ---------------------------------------------------------------------------------------------
+# force elements resolved in frame a; a custom law on the FrameForceElement mount
+# ---------------------------------------------------------------------------------------------
+
+def test_bushing_stiffness_is_resolved_in_frame_a():
+    # frame a turned +90 deg about world x: a's y axis points along world z
+    s = np.sqrt(0.5)
+    m_, g, c = 50.0, 9.81, [1.0e5, 4.0e5, 9.0e5]
+    model = Component(name="rotated_mount")
+    mount = model.add("mount", FixedFrame(q0=[s, s, 0.0, 0.0]))
+    bush = model.add("bush", Bushing(c=c, c_rot=[1e4, 2e4, 3e4], d_t=[500.0] * 3, d_rot=[50.0] * 3))
+    body = model.add("body", RigidBody(m=m_, I=[1.0, 1.0, 1.0], q=[s, s, 0.0, 0.0]))   # aligned with a
+    model.connect(mount.frame, bush.a)
+    model.connect(bush.b, body.frame)
+    cm = model.compile()
+    ss = cm.steady_state(fixed=[f"body.q[{k}]" for k in range(4)])
+    assert ss["body.r[2]"] == pytest.approx(-m_ * g / c[1], rel=1e-9)
+    res = cm.simulate(3.0, method="BDF", rtol=1e-9, atol=1e-12)
+    assert res["body.r[2]"][-1] == pytest.approx(-m_ * g / c[1], rel=1e-6)
+    assert res["bush.d[1]"][-1] == pytest.approx(-m_ * g / c[1], rel=1e-6)     # d in a's axes
+    assert res["bush.f[1]"][-1] == pytest.approx(m_ * g, rel=1e-6)             # force on b, a's axes
+    # the mount takes the weight (reaction force on the fixed frame, world axes)
+    assert res["mount.frame.f[2]"][-1] == pytest.approx(-m_ * g, rel=1e-6)
+
+
+def test_custom_force_law_on_frame_force_element():
+    from acausal import Parameter
+    from components.mechanics3d import FrameForceElement
+
+    class CubicSpring(FrameForceElement):
+        k3 = Parameter(1.0e6, unit="N/m3", doc="cubic stiffness along a's z")
+        dz = Parameter(200.0, unit="N.s/m", doc="damping along a's z")
+
+        def force_law(self, d, v_rel):
+            return sp.Matrix([-1e5 * d[0], -1e5 * d[1], -self.k3 * d[2]**3 - self.dz * v_rel[2]])
+
+    m_, g, k3 = 20.0, 9.81, 1.0e6
+    model = Component(name="cubic")
+    world = model.add("world", World())
+    spring = model.add("spring", CubicSpring(k3=k3))
+    body = model.add("body", RigidBody(m=m_, markers={"bottom": (0.0, 0.0, -0.1)}))
+    model.connect(world.frame, spring.a)
+    model.connect(spring.b, body.bottom)
+    cm = model.compile()
+    delta = (m_ * g / k3) ** (1 / 3)
+    res = cm.simulate(20.0, start={"body.r[2]": 0.1}, method="BDF", rtol=1e-9, atol=1e-12)
+    assert res["body.bottom.r[2]"][-1] == pytest.approx(-delta, rel=1e-5)
+    assert res["spring.v_rel[2]"][-1] == pytest.approx(0.0, abs=1e-6)
+
+
+def test_point_spring_damper_line_of_action_and_rest_length():
+    # a body on one spring from a fixed point, swinging: the force always points along the line and
+    # energy (kinetic + spring + gravity) is conserved without damping
+    c, L0, m_, g = 2.0e3, 0.8, 2.0, 9.81
+    model = Component(name="spring_pendulum")
+    top = model.add("top", FixedFrame(r0=[0.0, 0.0, 2.0]))
+    spring = model.add("spring", PointSpringDamper(c=c, L0=L0))
+    body = model.add("body", RigidBody(m=m_, I=[0.1, 0.1, 0.1], g=[0.0, 0.0, -g]))
+    model.connect(top.frame, spring.a)
+    model.connect(spring.b, body.frame)
+    cm = model.compile()
+    res = cm.simulate(5.0, start={"body.r[0]": 0.5, "body.r[2]": 1.0, "body.v[1]": 0.7}, method="DOP853",
+                      rtol=1e-11, atol=1e-12)
+    r, v = res["body.r"], res["body.v"]
+    L = np.linalg.norm(r - [0.0, 0.0, 2.0], axis=1)
+    assert np.allclose(res["spring.L"], L, rtol=1e-12)
+    energy = 0.5 * m_ * np.sum(v**2, axis=1) + 0.5 * c * (L - L0) ** 2 + m_ * g * r[:, 2]
+    assert np.max(np.abs(energy - energy[0])) / abs(energy[0]) < 1e-8
+    # force on the body (minus the spring's b-flow) is along (top - body), of size c (L - L0)
+    fb = -res["spring.b.f"]
+    e = ([0.0, 0.0, 2.0] - r) / L[:, None]
+    assert np.allclose(fb, (c * (L - L0))[:, None] * e, rtol=1e-9, atol=1e-9)
