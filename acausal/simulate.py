@@ -128,22 +128,7 @@ def simulate(model, t_end, *, t0=0.0, params=None, start=None, inputs=None, meth
                 out_x.append(x_ev.copy())
                 out_p.append(p.copy())
                 x = x_ev.copy()
-                u = ins(t_ev)
-                if kind == "mode":
-                    idx = n_params + k
-                    p[idx] = 1.0 - p[idx]
-                    origin = model.meta["zero_crossing_origins"][k]
-                else:
-                    vals = model.fns["reinit_values"](t_ev, x, state.z, p, u,
-                                                      np.empty(len(_all_targets(model))))
-                    pos = 0
-                    for w, targets in enumerate(model.meta["reinit_targets"]):
-                        for s in targets:
-                            if w == k:
-                                x[s] = vals[pos]
-                            pos += 1
-                    origin = model.meta["when_origins"][k]
-                state.z = model.solve_z(t_ev, x, p, u, state.z)
+                origin = _apply_event(model, state, ins, p, n_params, kind, k, t_ev, x)
                 out_t.append(t_ev)
                 out_x.append(x.copy())
                 out_p.append(p.copy())
@@ -172,24 +157,11 @@ def _simulate_cvode(model, state, ins, t0, t_end, x, t_eval, rtol, atol, max_ste
     p_log = []
 
     def on_event(t_ev, x_ev, k):
-        u = ins(t_ev)
-        if k < model.n_modes:
-            p[n_params + k] = 1.0 - p[n_params + k]
-            origin = model.meta["zero_crossing_origins"][k]
-        else:
-            w = k - model.n_modes
-            vals = model.fns["reinit_values"](t_ev, x_ev, state.z, p, u, np.empty(len(_all_targets(model))))
-            pos = 0
-            for j, targets in enumerate(model.meta["reinit_targets"]):
-                for s in targets:
-                    if j == w:
-                        x_ev[s] = vals[pos]
-                    pos += 1
-            origin = model.meta["when_origins"][w]
+        kind, k = ("mode", k) if k < model.n_modes else ("when", k - model.n_modes)
+        origin = _apply_event(model, state, ins, p, n_params, kind, k, t_ev, x_ev)
         events.append((t_ev, origin))
         p_log.append((t_ev, p.copy()))
         _check_chattering(events, 1e-9 * max(abs(t_end - t0), 1.0), 100000)
-        state.z = model.solve_z(t_ev, x_ev, p, u, state.z)
         return x_ev
 
     p_start = p.copy()
@@ -204,8 +176,21 @@ def _simulate_cvode(model, state, ins, t0, t_end, x, t_eval, rtol, atol, max_ste
     return Result.from_run(model, times, xs, ps, ins, events, z_guess=state.z)
 
 
-def _all_targets(model):
-    return [s for targets in model.meta["reinit_targets"] for s in targets]
+def _apply_event(model, state, ins, p, n_params, kind, k, t_ev, x):
+    """Switch mode k, or apply the reinit of when-clause k to x in place; returns the event's origin."""
+    u = ins(t_ev)
+    if kind == "mode":
+        p[n_params + k] = 1.0 - p[n_params + k]
+        origin = model.meta["zero_crossing_origins"][k]
+    else:
+        n_targets = sum(len(ts) for ts in model.meta["reinit_targets"])
+        vals = model.fns["reinit_values"](t_ev, x, state.z, p, u, np.empty(n_targets))
+        pos = sum(len(ts) for ts in model.meta["reinit_targets"][:k])
+        for j, s in enumerate(model.meta["reinit_targets"][k]):
+            x[s] = vals[pos + j]
+        origin = model.meta["when_origins"][k]
+    state.z = model.solve_z(t_ev, x, p, u, state.z)
+    return origin
 
 
 class _Runtime:

@@ -19,7 +19,7 @@ def msd_exact(t, x0, m, k, d):
     return x0 * np.exp(-z * wn * t) * (np.cos(wd * t) + z * wn / wd * np.sin(wd * t))
 
 
-@pytest.mark.parametrize("method", ["BDF", "Radau", "LSODA", "RK45"])
+@pytest.mark.parametrize("method", ["BDF", "Radau", "LSODA", "RK45", "CVODE"])
 def test_mass_spring_damper_matches_closed_form(method):
     from components.mechanics import Damper
     model = Oscillator(name="osc")
@@ -101,9 +101,10 @@ def test_nonlinear_loop_is_torn_and_solved_by_newton():
     np.testing.assert_allclose(300 * sn + 1e6 * sn**3, 600 * (res["mass.s"] - sn), atol=1e-8)
 
 
-def test_stiff_contact_event_times_match_analytic():
+@pytest.mark.parametrize("method", ["BDF", "CVODE"])
+def test_stiff_contact_event_times_match_analytic(method):
     cm = BouncingBall().compile()
-    res = cm.simulate(1.4, rtol=1e-10, atol=1e-12, max_step=1e-3)
+    res = cm.simulate(1.4, rtol=1e-10, atol=1e-12, max_step=1e-3, method=method)
     g, k = 9.81, 1e6
     t1 = np.sqrt(2 * 1.0 / g)                       # free fall from 1 m
     v = g * t1
