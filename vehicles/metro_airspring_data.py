@@ -24,7 +24,7 @@ Values marked "typical, unverified" are engineering choices, not taken from the 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, fields, asdict
+from dataclasses import asdict, dataclass, field, fields
 
 
 def _p(default, unit, doc):
