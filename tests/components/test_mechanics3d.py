@@ -127,7 +127,7 @@ def test_four_springs_eigenfrequencies(four_springs):
     want = sorted(w / (2 * np.pi) for w in expected.values())
     assert len(freqs) == len(want)
     err = np.abs(np.array(freqs) / np.array(want) - 1)
-    assert err.max() < 1e-3, dict(zip(want, freqs))
+    assert err.max() < 1e-6, dict(zip(want, freqs))   # required: 0.1 %; measured ~1e-15
     # the same from linearize: A's eigenvalues are purely imaginary (no damping)
     lin = four_springs.linearize(x=x_eq)
     lam = np.linalg.eigvals(lin.A)
