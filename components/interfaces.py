@@ -17,3 +17,8 @@ class PneumaticPort(Connector):
 
     p = Potential(101325.0, unit="Pa", doc="absolute pressure at the port")
     m_flow = Flow(unit="kg/s", doc="mass flow into the component through the port")
+
+
+from .frames import Frame  # noqa: E402 - the 3-D connector lives beside the 3-D mechanics
+
+__all__ = ["Flange", "PneumaticPort", "Frame"]
