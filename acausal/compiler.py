@@ -122,7 +122,7 @@ class _Builder:
     def _mode_for(self, rel, origin):
         if isinstance(rel, (sp.Eq, sp.Ne)):
             raise ModelError(f"{origin}: equality tests ({rel}) cannot trigger events; use an inequality")
-        zc = sp.expand(rel.lhs - rel.rhs) if False else rel.lhs - rel.rhs
+        zc = rel.lhs - rel.rhs
         k = self._zc_index.get(zc)
         if k is None:
             k = len(self.zc)

@@ -75,8 +75,16 @@ def test_two_masses_connected_directly_move_as_one():
 
 
 def test_massless_node_between_springs_is_a_linear_loop():
-    cm = SeriesSprings().compile()
-    assert cm.stats["torn_blocks"] + cm.nz >= 1 or cm.stats["blocks"] > 0
+    from components.mechanics import Spring
+    linear = Component(name="series_linear")
+    for name, part in (("wall", Fixed()), ("s1", Spring(c=300.0)), ("s2", Spring(c=600.0)),
+                       ("mass", Mass(m=2.0, s=0.1))):
+        linear.add(name, part)
+    linear.connect(linear.wall.flange, linear.s1.a)
+    linear.connect(linear.s1.b, linear.s2.a)
+    linear.connect(linear.s2.b, linear.mass.flange)
+    cm = linear.compile()
+    assert cm.stats["torn_blocks"] >= 1 and cm.nz >= 1 and cm.meta["g_linear"]   # a torn linear loop
     res = cm.simulate(1.0, rtol=1e-11, atol=1e-13)
     k = 300.0 * 600.0 / 900.0
     np.testing.assert_allclose(res["mass.s"], 0.1 * np.cos(np.sqrt(k / 2.0) * res.t), atol=1e-8)
