@@ -237,6 +237,14 @@ class Component(_Node):
         """Shapes to draw (acausal.viz.Visual), attached to this component's frames."""
         return []
 
+    def all_visuals(self) -> list:
+        """The visuals of this component and of every sub-component, in tree order."""
+        out = list(self.visuals() or [])
+        for child in self._children.values():
+            if isinstance(child, Component):
+                out += child.all_visuals()
+        return out
+
     def add(self, name: str, part: _Node) -> _Node:
         """Add a sub-component or connector at run time; returns it."""
         if not isinstance(part, _Node):

@@ -220,8 +220,27 @@ def _flat_items(items):
             yield item
 
 
+def _small(expr, limit=40):
+    """True when the expression tree has at most ``limit`` nodes (cheap to print)."""
+    try:
+        for k, _ in enumerate(sp.preorder_traversal(expr)):
+            if k >= limit:
+                return False
+    except TypeError:
+        return False
+    return True
+
+
 def _short(item, n=70):
-    s = str(item)
+    """A short label of an equation for messages; big sides are elided unprinted (printing a large
+    expression costs more than deriving it)."""
+    if isinstance(item, sp.Equality):
+        sides = [str(e) if _small(e) else "..." for e in (item.lhs, item.rhs)]
+        s = f"{sides[0]} = {sides[1]}"
+    elif isinstance(item, sp.Basic) and not _small(item):
+        s = f"{type(item).__name__}(...)"
+    else:
+        s = str(item)
     return s if len(s) <= n else s[: n - 3] + "..."
 
 

@@ -50,8 +50,9 @@ def compile_model(component, backend: str = "python", cache: bool = True):
         source, meta = hit
         from_cache = True
     fns = codegen.load_functions(key, source, backend)
-    return CompiledModel(flat, meta, fns, key=key, backend=backend, from_cache=from_cache,
-                         source=source)
+    compiled = CompiledModel(flat, meta, fns, key=key, backend=backend, from_cache=from_cache, source=source)
+    compiled.component = component
+    return compiled
 
 
 def _meta_of(sys_):
@@ -100,6 +101,11 @@ class CompiledModel:
                      (("f_x", "fx_pattern"), ("g_z", "gz_pattern"), ("g_x", "gx_pattern"),
                       ("f_z", "fz_pattern"), ("f_u", "fu_pattern"), ("g_u", "gu_pattern"))}
         self._obs_index = {n: i for i, n in enumerate(self.observed_names)}
+
+    def visuals(self) -> list:
+        """The shapes every component of the model declares (acausal.viz.Visual), for viz.record/serve."""
+        component = getattr(self, "component", None)
+        return [] if component is None else component.all_visuals()
 
     # -- names and defaults ---------------------------------------------------------------------
     @property

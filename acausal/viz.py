@@ -49,7 +49,10 @@ class Visual:
     sphere ``(radius,)``.  ``mesh``: ``(vertices Nx3, faces Mx3)`` for kind
     ``"mesh"``.  ``color_signal`` / ``color_range``: a variable mapped through a
     colormap (range defaults to the signal's min..max).  ``scale_signal``: a
-    variable giving the current height of a cylinder (m).
+    variable giving the current height of a cylinder (m).  ``anchor``: where
+    the frame (plus offset) sits on a cylinder: ``"center"`` (default) or
+    ``"base"`` (the bottom face; the cylinder grows along the frame's +z, as
+    a spring standing on its seat).
     """
 
     kind: str
@@ -62,6 +65,7 @@ class Visual:
     color_range: tuple | None = None
     scale_signal: str | None = None
     name: str | None = None
+    anchor: str = "center"
 
 
 class VizError(ValueError):
@@ -195,6 +199,10 @@ def _check_visual(v: Visual, i: int) -> None:
         raise VizError(f"{lab}: color must be (r, g, b) in 0..1, got {v.color!r}")
     if v.scale_signal is not None and v.kind != "cylinder":
         raise VizError(f"{lab}: scale_signal is only supported for cylinders")
+    if v.anchor not in ("center", "base"):
+        raise VizError(f"{lab}: anchor must be 'center' or 'base', got {v.anchor!r}")
+    if v.anchor == "base" and v.kind != "cylinder":
+        raise VizError(f"{lab}: anchor='base' is only supported for cylinders")
     if v.color_range is not None and len(tuple(v.color_range)) != 2:
         raise VizError(f"{lab}: color_range must be (low, high), got {v.color_range!r}")
 
@@ -266,6 +274,15 @@ def _track(res, v: Visual, i: int, n: int) -> _Track:
         if h is None:
             raise VizError(f"{lab}: scale_signal {v.scale_signal!r} is not a variable of the result")
         height = np.maximum(np.nan_to_num(h, nan=1e-6), 1e-6)
+    if v.anchor == "base":
+        # the centre sits half a height along the frame's z above the anchor point
+        half = 0.5 * (height if height is not None else np.full(n, float(v.size[1])))
+        up = np.zeros((n, 3))
+        up[:, 2] = half
+        if q is None:
+            pos = pos + up
+        else:
+            pos = pos + _quat_rotate(q, up)
     return _Track(pos, wxyz, rgb, height)
 
 

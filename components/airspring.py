@@ -11,18 +11,20 @@ in three directions, as plain variables:
 x is longitudinal, y lateral, z vertical (up). ``AirSpring`` leaves dx..vz free for the component
 that mounts it (a parent writes ``Eq(spring.dz, ...)``, ``Eq(spring.vz, ...)`` and applies
 ``spring.fz`` to its bodies); ``AirSpring1D`` mounts it on 1-D flanges (vertical and lateral) for the
-test rigs. A 3-D mount (frames) is another subclass overriding ``mount_equations`` - no physics is
-rewritten.
+test rigs, ``AirSpring3D`` between two 3-D frames (bogie and car body). Each mount only overrides
+``mount_equations``: no physics is rewritten.
 """
 
 from __future__ import annotations
 
 import sympy as sp
 
-from acausal import Component, Output, Parameter, Variable, connect, der
+from acausal import Component, Eq, Output, Parameter, Variable, connect, der
 
+from .frames import Frame
 from .interfaces import Flange, PneumaticPort
 from .mechanics import PartialCompliant
+from .mechanics3d import check_frame_connections, reaction_equations, relative_motion
 from .pneumatics import P_ATM, R_AIR, T_REF, Orifice, PartialGasVolume, Reservoir
 
 
@@ -200,6 +202,7 @@ class AirSpring(_RelativeMotion, Component):
     k_es_y = Parameter(0.45e6, unit="N/m", doc="emergency spring lateral stiffness")
     gap_es = Parameter(0.040, unit="m", doc="drop below h0 before the emergency spring carries")
     mu_es = Parameter(0.25, unit="1", doc="emergency slide-plate friction coefficient")
+    h0 = Parameter(0.200, unit="m", doc="levelled working height (the height at dz = 0)")
 
     h_err = Output(0.0, unit="m", doc="height error h - h0 (= dz), for a levelling valve")
 
@@ -253,7 +256,6 @@ class AirSpring1D(AirSpring):
     """AirSpring mounted on 1-D flanges: vertical (top_z, base_z; h = top_z.s - base_z.s) and lateral
     (top_y, base_y; dy = top_y.s - base_y.s). Longitudinal motion is held at zero."""
 
-    h0 = Parameter(0.200, unit="m", doc="levelled working height (top_z.s - base_z.s at dz = 0)")
     top_z = Flange()
     base_z = Flange()
     top_y = Flange()
@@ -267,6 +269,49 @@ class AirSpring1D(AirSpring):
                 sp.Eq(self.dx, 0), sp.Eq(self.vx, 0),
                 sp.Eq(self.top_z.f, -self.fz), sp.Eq(self.base_z.f, self.fz),
                 sp.Eq(self.top_y.f, -self.fy), sp.Eq(self.base_y.f, self.fy)]
+
+
+class AirSpring3D(AirSpring):
+    """AirSpring mounted between two 3-D frames: ``base`` (the bottom seat, on the bogie frame) and
+    ``top`` (the top plate, on the car body); connect each to a body marker at the mounting point.
+
+    The top mounting point relative to the base one is resolved in the BASE frame's axes (the spring
+    stands on the bogie): (dx, dy, h) = R_base^T (top.r - base.r), dz = h - h0, and the velocities are
+    the exact time derivatives of those (the base frame's rotation included). The spring force
+    (fx, fy, fz; base axes) acts on the top frame at its origin; the base frame gets the opposite force
+    and the moment of the offset, so the element is in force and moment balance. The pneumatic ports
+    ``main`` and ``aux`` stay exposed. Drawn as a cylinder from the seat to the top plate whose height is
+    h and whose colour is the bellows pressure (``pressure_range`` (Pa) fixes the colour scale, e.g. the
+    same for all springs of a vehicle; default the run's min..max)."""
+
+    _frame_element = True
+    _no_inner_frame_connections = True     # its inner connections are pneumatic only
+    h = Variable(0.200, unit="m", doc="working height: top plate above the base seat, base axes")
+    base = Frame()
+    top = Frame()
+
+    def __init__(self, name=None, radius=0.3, color=(0.25, 0.25, 0.28), pressure_range=None, **modifiers):
+        super().__init__(name, **modifiers)
+        self.draw_radius = float(radius)
+        self.draw_color = tuple(color)
+        self.pressure_range = None if pressure_range is None else tuple(float(p) for p in pressure_range)
+
+    def mount_equations(self):
+        check_frame_connections(self)
+        Ra, delta, d, v = relative_motion(self.base, self.top)
+        force = sp.Matrix([self.fx, self.fy, self.fz])
+        return [Eq(self.dx, d[0]), Eq(self.dy, d[1]), Eq(self.h, d[2]), Eq(self.dz, self.h - self.h0),
+                Eq(self.vx, v[0]), Eq(self.vy, v[1]), Eq(self.vz, v[2])] + reaction_equations(
+                    self.base, self.top, Ra, delta, force)
+
+    def visuals(self):
+        from acausal.viz import Visual
+        p = self.path
+        r = self.draw_radius
+        return [Visual(kind="cylinder", frame=f"{p}.base", size=(r, 0.2), anchor="base", scale_signal=f"{p}.h",
+                       color_signal=f"{p}.bellows.p", color_range=self.pressure_range, name=f"{p}.bellows"),
+                Visual(kind="cylinder", frame=f"{p}.top", size=(1.08 * r, 0.02), offset=(0.0, 0.0, -0.01),
+                       color=self.draw_color, name=f"{p}.top_plate")]
 
 
 def airspring_modifiers(data) -> dict:

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from acausal import Component, Connection, Input, ModelError, Parameter, Variable, der
+from acausal import Component, Connection, Eq, Input, ModelError, Parameter, Variable, der
 
 from .frames import Frame
 
@@ -95,6 +95,30 @@ def small_rotation(qa, qb):
 
 
 # ----------------------------------------------------------------------------------------------
+# relative motion of two frames and the reactions of an element between them (shared by the force
+# elements here and by elements of other libraries mounted between frames, e.g. the 3-D air spring)
+# ----------------------------------------------------------------------------------------------
+
+def relative_motion(a, b):
+    """Kinematics of frame b's origin seen from frame a.
+
+    Returns ``(Ra, delta, d, v_rel)``: R(a.q), delta = b.r - a.r (world), d = Ra^T delta (a's axes) and
+    its exact time derivative v_rel = Ra^T (b.v - a.v - a.w x delta) (a's axes)."""
+    Ra = rotation_matrix(a.q)
+    delta = b.r - a.r
+    return Ra, delta, Ra.T * delta, Ra.T * (b.v - a.v - cross(a.w, delta))
+
+
+def reaction_equations(a, b, Ra, delta, force_on_b, torque_on_b=None):
+    """Flow equations of an element applying ``force_on_b`` (and ``torque_on_b``; both 3-vectors in a's
+    axes) to frame b at b's origin, and the opposite force on frame a with the moment of the offset
+    (torque -delta x F), so the element itself is in force and moment balance."""
+    F = Ra * _vec(force_on_b)
+    T = sp.zeros(3, 1) if torque_on_b is None else Ra * _vec(torque_on_b)
+    return [Eq(b.f, -F), Eq(b.t, -T), Eq(a.f, F), Eq(a.t, T + cross(delta, F))]
+
+
+# ----------------------------------------------------------------------------------------------
 # the direct-connection check
 # ----------------------------------------------------------------------------------------------
 
@@ -104,10 +128,15 @@ def _walk(node):
         yield from _walk(child)
 
 
+def _frames_below(node):
+    return sum(1 for n in _walk(node) if isinstance(n, Frame))
+
+
 def _connections_of(comp):
     out = list(getattr(comp, "_runtime_connections", []))
-    if getattr(comp, "_mech3d_leaf", False):
-        return out   # our own components never connect ports inside themselves
+    if getattr(comp, "_no_inner_frame_connections", False) or _frames_below(comp) < 2:
+        return out   # our own components never connect ports inside themselves; a connection of
+        #              frames needs two of them in the subtree
 
     def flat(items):
         for it in items:
@@ -131,8 +160,17 @@ def check_frame_connections(model):
     root = model.root()
     nodes = list(_walk(root))
     fingerprint = tuple((id(n), len(getattr(n, "_runtime_connections", ()))) for n in nodes)
-    if root.__dict__.get("_mech3d_checked") == fingerprint:
-        return
+    if root.__dict__.get("_mech3d_checked") == fingerprint or root.__dict__.get("_mech3d_checking"):
+        return     # unchanged since the last check, or called from an equations() this check evaluates
+    root.__dict__["_mech3d_checking"] = True
+    try:
+        _check_groups(nodes)
+    finally:
+        root.__dict__["_mech3d_checking"] = False
+    root.__dict__["_mech3d_checked"] = fingerprint
+
+
+def _check_groups(nodes):
     parent = {}
 
     def find(a):
@@ -161,7 +199,7 @@ def check_frame_connections(model):
         groups.setdefault(find(i), []).append(frames[i])
     for members in groups.values():
         drivers = [f for f in members if f._name in getattr(f._parent, "_driving_frames", lambda: ())()]
-        passive = [f for f in members if getattr(f._parent, "_mech3d_leaf", False) and f not in drivers]
+        passive = [f for f in members if getattr(f._parent, "_frame_element", False) and f not in drivers]
         if len(drivers) > 1:
             a, b = drivers[0], drivers[1]
             raise ModelError(
@@ -177,13 +215,13 @@ def check_frame_connections(model):
             raise ModelError(
                 f"force-element frame(s) {names} are not connected to anything that defines a frame's motion; "
                 f"connect them to a RigidBody frame or marker, a FixedFrame, the World or a PrescribedMotion")
-    root.__dict__["_mech3d_checked"] = fingerprint
 
 
 class _Mech3D(Component):
     """Common base of the 3-D mechanics components (leaf components: they connect nothing inside)."""
 
-    _mech3d_leaf = True
+    _no_inner_frame_connections = True   # the frame check need not evaluate its equations()
+    _frame_element = True     # its frames read motion from what they are connected to (unless driving)
 
     def _driving_frames(self):
         """Names of the Frame connectors whose potentials this component defines."""
@@ -198,8 +236,8 @@ class _Mech3D(Component):
 
 
 def _frame_at_rest(frame, r, q):
-    return [sp.Eq(frame.r, _vec(r)), sp.Eq(frame.q, _vec(q)), sp.Eq(frame.v, sp.zeros(3, 1)),
-            sp.Eq(frame.w, sp.zeros(3, 1))]
+    return [Eq(frame.r, _vec(r)), Eq(frame.q, _vec(q)), Eq(frame.v, sp.zeros(3, 1)),
+            Eq(frame.w, sp.zeros(3, 1))]
 
 
 # ----------------------------------------------------------------------------------------------
@@ -241,34 +279,67 @@ def _as_source(value):
 
 
 class PrescribedMotion(_Mech3D):
-    """A frame moved along a given path (a shaker or actuator).
+    """A frame moved along a given path (a shaker, an actuator, a bogie frame on a test rig).
 
     ``position``: three sources (x, y, z in world axes, m); ``angles``: three sources (roll, pitch,
     yaw in rad; orientation R = Rz(yaw) Ry(pitch) Rx(roll)). Each source is a number, a sympy
     expression of ``acausal.time``, an (n, 2) table of (time, value) or a callable f(t). The frame's
-    velocity and angular velocity are the exact derivatives (tables: of their cubic spline)."""
+    velocity and angular velocity are the exact derivatives (tables: of their cubic spline).
+
+    A subclass may instead override ``motion()`` to return the position and angles as expressions of
+    time and its own parameters (a rig whose amplitudes change without recompiling).
+    ``markers={"left": (x, y, z), ...}`` adds Frame connectors moving rigidly with the frame at those
+    offsets (frame axes), and ``shape=`` declares a visual, both as for ``RigidBody``."""
 
     u_r = Input(0.0, unit="m", shape=3, doc="prescribed position of the frame, world axes")
     u_a = Input(0.0, unit="rad", shape=3, doc="prescribed Cardan angles roll, pitch, yaw (R = Rz Ry Rx)")
     frame = Frame()
+    _marker_names: tuple = ()
 
-    def __init__(self, name=None, position=(0.0, 0.0, 0.0), angles=(0.0, 0.0, 0.0), **modifiers):
-        super().__init__(name, **modifiers)
+    def __new__(cls, name=None, position=(0.0, 0.0, 0.0), angles=(0.0, 0.0, 0.0), markers=None, shape=None,
+                **modifiers):
+        if markers:
+            cls = _marker_class(cls, tuple(markers))
+        return super().__new__(cls)
+
+    def __init__(self, name=None, position=(0.0, 0.0, 0.0), angles=(0.0, 0.0, 0.0), markers=None, shape=None,
+                 **modifiers):
         if len(position) != 3 or len(angles) != 3:
             raise ModelError("PrescribedMotion: position and angles take three sources each")
+        super().__init__(name, **_marker_modifiers(type(self), markers), **modifiers)
         self.set_input("u_r", tuple(_as_source(p) for p in position))
         self.set_input("u_a", tuple(_as_source(a) for a in angles))
+        self.shape = _check_shape(shape)
 
     def _driving_frames(self):
-        return ("frame",)
+        return ("frame",) + tuple(self._marker_names)
+
+    def motion(self):
+        """(position, angles): 3 + 3 expressions of time (default: the inputs u_r and u_a)."""
+        return self.u_r, self.u_a
 
     def frame_equations(self):
-        q = quat_from_cardan(*self.u_a)
-        dq = sp.Matrix([sp.diff(q[i], self.u_a[0]) * der(self.u_a[0]) + sp.diff(q[i], self.u_a[1])
-                        * der(self.u_a[1]) + sp.diff(q[i], self.u_a[2]) * der(self.u_a[2]) for i in range(4)])
+        position, angles = self.motion()
+        position, angles = _vec(position), list(angles)
+        # the angular velocity from dq/dt, differentiating with respect to placeholder angles (a source
+        # may be a plain number)
+        s = sp.symbols("_roll _pitch _yaw", real=True)
+        qs = quat_from_cardan(*s)
+        dq = sum((qs.diff(s[j]) * der(angles[j]) for j in range(3)), sp.zeros(4, 1))
+        subs = dict(zip(s, angles))
+        q, dq = qs.xreplace(subs), dq.xreplace(subs)
         w = 2 * quat_mul(dq, quat_conj(q))[1:, 0]     # world angular velocity of a unit quaternion
-        return [sp.Eq(self.frame.r, self.u_r), sp.Eq(self.frame.v, der(self.u_r)), sp.Eq(self.frame.q, q),
-                sp.Eq(self.frame.w, w)]
+        R = _rotation_h(q)[0]                         # q is a unit quaternion by construction
+        v = der(position)
+        eqs = [Eq(self.frame.r, position), Eq(self.frame.v, v), Eq(self.frame.q, q),
+               Eq(self.frame.w, w)]
+        for n in self._marker_names:
+            mk, rc = getattr(self, n), R * getattr(self, f"{n}_offset")
+            eqs += [Eq(mk.r, position + rc), Eq(mk.v, v + cross(w, rc)), Eq(mk.q, q), Eq(mk.w, w)]
+        return eqs
+
+    def visuals(self):
+        return _shape_visuals(self, f"{self.path}.frame")
 
 
 # ----------------------------------------------------------------------------------------------
@@ -302,7 +373,8 @@ class RigidBody(_Mech3D):
 
     ``markers={"top_left": (x, y, z), ...}`` adds Frame connectors ``body.top_left`` at those offsets
     (body axes; parameters ``body.top_left_offset[0..2]``). ``shape=("box", (lx, ly, lz), (r, g, b))``,
-    ``("cylinder", (radius, height), color)`` or ``("sphere", (radius,), color)`` declares the visual."""
+    ``("cylinder", (radius, height), color)`` or ``("sphere", (radius,), color)`` declares the visual;
+    an optional fourth item places it at an offset (body axes)."""
 
     m = Parameter(1.0, unit="kg", doc="mass")
     I = Parameter([1.0, 1.0, 1.0], unit="kg.m2", shape=3, doc="moments of inertia Ixx, Iyy, Izz (body axes, CoM)")
@@ -323,13 +395,7 @@ class RigidBody(_Mech3D):
         return super().__new__(cls)
 
     def __init__(self, name=None, markers=None, shape=None, full_inertia=None, **modifiers):
-        markers = dict(markers or {})
-        for n, off in markers.items():
-            if not n.isidentifier() or n in RigidBody._declarations or n in ("frame",):
-                raise ModelError(f"RigidBody marker name '{n}' is not a free identifier")
-            if len(tuple(off)) != 3:
-                raise ModelError(f"RigidBody marker '{n}': offset needs three coordinates, got {off!r}")
-        super().__init__(name, **{f"{n}_offset": list(off) for n, off in markers.items()}, **modifiers)
+        super().__init__(name, **_marker_modifiers(type(self), markers), **modifiers)
         self.shape = _check_shape(shape)
         if full_inertia is None:
             full_inertia = "I_prod" in modifiers and any(float(v) != 0 for v in modifiers["I_prod"])
@@ -367,35 +433,55 @@ class RigidBody(_Mech3D):
             c = getattr(self, f"{n}_offset")
             force += mk.f
             tau += rotate_back(q, mk.t) + cross(c, rotate_back(q, mk.f))
-            eqs += [sp.Eq(mk.r, self.r + rotate(q, c)), sp.Eq(mk.q, q),
-                    sp.Eq(mk.v, self.v + rotate(q, cross(self.w, c))), sp.Eq(mk.w, w_world)]
+            eqs += [Eq(mk.r, self.r + rotate(q, c)), Eq(mk.q, q),
+                    Eq(mk.v, self.v + rotate(q, cross(self.w, c))), Eq(mk.w, w_world)]
         J = self.inertia()
-        eqs += [sp.Eq(der(self.r), self.v),
-                sp.Eq(der(self.v), force / self.m),
-                sp.Eq(der(q), quat_mul(q, [0, self.w[0], self.w[1], self.w[2]]) / 2),
-                sp.Eq(der(self.w), self._inverse_inertia() * (tau - cross(self.w, J * self.w))),
-                sp.Eq(self.frame.r, self.r), sp.Eq(self.frame.q, q), sp.Eq(self.frame.v, self.v),
-                sp.Eq(self.frame.w, w_world)]
+        eqs += [Eq(der(self.r), self.v),
+                Eq(der(self.v), force / self.m),
+                Eq(der(q), quat_mul(q, [0, self.w[0], self.w[1], self.w[2]]) / 2),
+                Eq(der(self.w), self._inverse_inertia() * (tau - cross(self.w, J * self.w))),
+                Eq(self.frame.r, self.r), Eq(self.frame.q, q), Eq(self.frame.v, self.v),
+                Eq(self.frame.w, w_world)]
         return eqs
 
     def visuals(self):
-        if self.shape is None:
-            return []
-        from acausal.viz import Visual
-        kind, size, color = self.shape
-        return [Visual(kind=kind, frame=self.path, size=tuple(float(s) for s in size),
-                       color=tuple(float(c) for c in color), name=self.path)]
+        return _shape_visuals(self, self.path)
+
+
+def _marker_modifiers(cls, markers):
+    """Validate ``markers={name: offset}`` of a body-like component; the offset modifiers."""
+    markers = dict(markers or {})
+    for n, off in markers.items():
+        if not n.isidentifier() or n == "frame" or n in cls._declarations:
+            raise ModelError(f"{cls.__name__} marker name '{n}' is not a free identifier")
+        if len(tuple(off)) != 3:
+            raise ModelError(f"{cls.__name__} marker '{n}': offset needs three coordinates, got {off!r}")
+    return {f"{n}_offset": list(off) for n, off in markers.items()}
+
+
+def _shape_visuals(comp, frame):
+    if comp.shape is None:
+        return []
+    from acausal.viz import Visual
+    kind, size, color, offset = comp.shape
+    return [Visual(kind=kind, frame=frame, size=tuple(float(s) for s in size), offset=offset,
+                   color=tuple(float(c) for c in color), name=comp.path)]
 
 
 def _check_shape(shape):
+    """``(kind, size[, color[, offset]])`` -> a 4-tuple, or a ModelError that says what to give."""
     if shape is None:
         return None
     shape = tuple(shape)
-    if len(shape) == 2:
-        shape = shape + ((0.6, 0.6, 0.6),)
-    if len(shape) != 3 or shape[0] not in ("box", "cylinder", "sphere"):
-        raise ModelError(f"RigidBody shape: give (kind, size, color) with kind box, cylinder or sphere, got {shape!r}")
-    return shape
+    defaults = ((0.6, 0.6, 0.6), (0.0, 0.0, 0.0))
+    if 2 <= len(shape) <= 4:
+        shape = shape + defaults[len(shape) - 2:]
+    if (len(shape) != 4 or shape[0] not in ("box", "cylinder", "sphere") or len(tuple(shape[2])) != 3
+            or len(tuple(shape[3])) != 3):
+        raise ModelError(f"shape: give (kind, size, color[, offset]) with kind box, cylinder or sphere, color "
+                         f"(r, g, b) and offset (x, y, z) in the frame's axes, got {shape!r}")
+    kind, size, color, offset = shape
+    return kind, tuple(size), tuple(color), tuple(float(o) for o in offset)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -422,10 +508,10 @@ class PointSpringDamper(_TwoFrames):
         e = delta / self.L
         L_dot = (delta.T * (self.b.v - self.a.v))[0] / self.L
         fv = self.f * e                                   # force the element applies to a (towards b)
-        return [sp.Eq(self.L, sp.sqrt((delta.T * delta)[0])),
-                sp.Eq(self.f, self.c * (self.L - self.L0) + self.d * L_dot),
-                sp.Eq(self.a.f, -fv), sp.Eq(self.b.f, fv),
-                sp.Eq(self.a.t, sp.zeros(3, 1)), sp.Eq(self.b.t, sp.zeros(3, 1))]
+        return [Eq(self.L, sp.sqrt((delta.T * delta)[0])),
+                Eq(self.f, self.c * (self.L - self.L0) + self.d * L_dot),
+                Eq(self.a.f, -fv), Eq(self.b.f, fv),
+                Eq(self.a.t, sp.zeros(3, 1)), Eq(self.b.t, sp.zeros(3, 1))]
 
 
 class FrameForceElement(_TwoFrames):
@@ -450,19 +536,12 @@ class FrameForceElement(_TwoFrames):
         return None
 
     def frame_equations(self):
-        Ra = rotation_matrix(self.a.q)
-        delta = self.b.r - self.a.r
-        F = Ra * self.f
-        T = self.torque_law()
-        T = sp.zeros(3, 1) if T is None else Ra * _vec(T)
+        Ra, delta, d, v_rel = relative_motion(self.a, self.b)
         law = _vec(self.force_law(self.d, self.v_rel))
         if law.shape != (3, 1):
             raise ModelError(f"{self.describe()}.force_law must return 3 components, got shape {law.shape}")
-        return [sp.Eq(self.d, Ra.T * delta),
-                sp.Eq(self.v_rel, Ra.T * (self.b.v - self.a.v - cross(self.a.w, delta))),
-                sp.Eq(self.f, law),
-                sp.Eq(self.b.f, -F), sp.Eq(self.b.t, -T),
-                sp.Eq(self.a.f, F), sp.Eq(self.a.t, T + cross(delta, F))]
+        return ([Eq(self.d, d), Eq(self.v_rel, v_rel), Eq(self.f, law)]
+                + reaction_equations(self.a, self.b, Ra, delta, self.f, self.torque_law()))
 
 
 class FrameForceTorqueElement(FrameForceElement):
@@ -484,9 +563,9 @@ class FrameForceTorqueElement(FrameForceElement):
     def frame_equations(self):
         Ra = rotation_matrix(self.a.q)
         return super().frame_equations() + [
-            sp.Eq(self.phi, small_rotation(self.a.q, self.b.q)),
-            sp.Eq(self.w_rel, Ra.T * (self.b.w - self.a.w)),
-            sp.Eq(self.tau, _vec(self.moment_law(self.phi, self.w_rel)))]
+            Eq(self.phi, small_rotation(self.a.q, self.b.q)),
+            Eq(self.w_rel, Ra.T * (self.b.w - self.a.w)),
+            Eq(self.tau, _vec(self.moment_law(self.phi, self.w_rel)))]
 
 
 class Bushing(FrameForceTorqueElement):
@@ -528,9 +607,10 @@ class BumpStop(FrameForceElement):
 
     def frame_equations(self):
         eqs = super().frame_equations()
-        return eqs + [sp.Eq(self.pen, self._pen_expr)]
+        return eqs + [Eq(self.pen, self._pen_expr)]
 
 
 __all__ = ["World", "FixedFrame", "PrescribedMotion", "RigidBody", "PointSpringDamper", "FrameForceElement",
            "FrameForceTorqueElement", "Bushing", "BumpStop", "check_frame_connections", "quat_mul",
-           "quat_conj", "rotation_matrix", "quat_from_cardan", "small_rotation", "cross", "Frame"]
+           "quat_conj", "rotation_matrix", "quat_from_cardan", "small_rotation", "cross", "relative_motion",
+           "reaction_equations", "Frame"]

@@ -248,10 +248,15 @@ class DifferentialValve(PartialRestriction):
     dp_set = Parameter(0.15e6, unit="Pa", doc="opening pressure difference (paper: 0.1-0.2 MPa)")
     band = Parameter(0.01e6, unit="Pa", doc="pressure rise above dp_set to full opening")
     d = Parameter(0.010, unit="m", doc="effective diameter when fully open")
+    y = Variable(0.0, unit="1", doc="opening fraction (0 shut, 1 fully open)")
 
     def opening(self):
+        return self.y
+
+    def equations(self):
         dp = self.a.p - self.b.p
-        return smooth_step(dp - self.dp_set, self.band) + smooth_step(-dp - self.dp_set, self.band)
+        return super().equations() + [
+            sp.Eq(self.y, smooth_step(dp - self.dp_set, self.band) + smooth_step(-dp - self.dp_set, self.band))]
 
 
 class LevellingValve(Component):

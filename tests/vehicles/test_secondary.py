@@ -1,0 +1,83 @@
+"""Secondary-suspension rig (vehicles/secondary.py): a car body on four AirSpring3D on two driven bogie
+frames, four-point levelling and one differential valve per bogie."""
+
+import math
+
+import numpy as np
+import pytest
+
+from vehicles import secondary
+from vehicles.metro_airspring_data import METRO_AIRSPRING as AS
+from vehicles.secondary import RIG_DATA, SPRINGS, run_secondary
+
+G = secondary.G_EARTH
+
+
+@pytest.fixture(scope="module")
+def settled():
+    """Start 10 % under-filled with the centre of gravity 50 mm to the left; 25 s to settle."""
+    return run_secondary(t_end=25.0, fill=0.9, y_cg=0.05, interval=0.05)
+
+
+def test_rig_settles_to_levelled_static_equilibrium(settled):
+    res = settled
+    # it did have to level: the start is well below the dead band
+    assert min(res[f"{n}.dz"].min() for n in SPRINGS) < -3 * AS.lv_dead_band
+    for n in SPRINGS:
+        assert abs(res[f"{n}.dz"][-1]) < AS.lv_dead_band, n          # levelled: inside the dead band
+    for b in ("1", "2"):
+        for s in ("l", "r"):
+            assert res[f"lv_{b}{s}.y_ch"][-1] < 1e-3 and res[f"lv_{b}{s}.y_ex"][-1] < 1e-3  # valves shut
+    # at rest: the sway/roll mode keeps a residual oscillation of some 10 micrometres (inside the balloon
+    # friction's pre-sliding range it is elastic, and the rig has no lateral damper)
+    assert np.max(np.abs(res["body.v"][-1])) < 1e-4
+    assert np.max(np.abs(res["body.w"][-1])) < 1e-4
+    # statics of a body on four supports (hand-derived): sum F = m g, and with the centre of gravity at
+    # y_cg the left springs carry m g/4 (1 + y_cg/b), the right ones m g/4 (1 - y_cg/b)
+    W = RIG_DATA.body_mass * G
+    fz = {n: res[f"{n}.fz"][-1] for n in SPRINGS}
+    assert sum(fz.values()) == pytest.approx(W, rel=1e-6)
+    y_cg, b = 0.05, RIG_DATA.b_spring
+    for n, f in fz.items():
+        side = 1.0 if n.endswith("l") else -1.0
+        assert f == pytest.approx(W / 4 * (1 + side * y_cg / b), rel=2e-3), n
+    # the levelled pressures differ left to right accordingly (no differential valve involved)
+    dp = res["spring_1l.bellows.p"][-1] - res["spring_1r.bellows.p"][-1]
+    assert dp == pytest.approx(W / 4 * 2 * y_cg / b / AS.A0, rel=0.05)
+    assert np.all(res["dv_1.y"] == 0) and np.all(res["dv_2.y"] == 0)
+
+
+def _twist(roll_deg, dp_set, t_end=12.0):
+    return run_secondary(t_end=t_end, fill=1.0, roll=math.radians(roll_deg), t_roll=1.0, T_roll=2.0,
+                         interval=0.02, params={"dv_1.dp_set": dp_set, "dv_2.dp_set": dp_set})
+
+
+def _dp_and_opening(res, b):
+    return res[f"spring_{b}l.aux.p"] - res[f"spring_{b}r.aux.p"], res[f"dv_{b}.y"], res[f"dv_{b}.m_flow"]
+
+
+def test_roll_input_opens_differential_valve_only_above_set_pressure_difference():
+    # A 2 deg roll of bogie 1 (a track twist over the car): the car body cannot follow it on all four
+    # springs, the four levelling valves pump air diagonally and the left-right pressure difference
+    # grows until a differential valve opens - when it exceeds the valve's set difference, whatever
+    # that is set to.
+    band = AS.dv_band
+    first_opening = {}
+    for dp_set in (AS.dv_set, 0.25e6):
+        res = _twist(2.0, dp_set)
+        for b in ("1", "2"):
+            dp, y, mdot = _dp_and_opening(res, b)
+            closed = np.abs(dp) <= dp_set
+            assert np.all(y[closed] == 0) and np.all(mdot[closed] == 0)    # shut below the set difference
+            k = np.flatnonzero(y > 0)
+            if k.size:
+                assert abs(dp[k[0]]) > dp_set
+                assert np.abs(dp[k[0]:]).max() < dp_set + band          # once open it caps the difference
+                first_opening[dp_set] = min(first_opening.get(dp_set, np.inf), res.t[k[0]])
+        assert dp_set in first_opening and max(res["dv_1.y"].max(), res["dv_2.y"].max()) > 0.2
+    assert first_opening[0.25e6] > first_opening[AS.dv_set] + 1.0          # a higher set opens later
+    # a small roll stays inside the levelling dead bands: no pumping, the valves stay shut
+    small = _twist(0.3, AS.dv_set)
+    for b in ("1", "2"):
+        dp, y, _ = _dp_and_opening(small, b)
+        assert np.all(y == 0) and np.abs(dp).max() < 0.1 * AS.dv_set
