@@ -20,7 +20,6 @@ import base64
 import math
 import os
 import re
-import tempfile
 import threading
 import time
 from dataclasses import dataclass
@@ -52,7 +51,8 @@ class Visual:
     variable giving the current height of a cylinder (m).  ``anchor``: where
     the frame (plus offset) sits on a cylinder: ``"center"`` (default) or
     ``"base"`` (the bottom face; the cylinder grows along the frame's +z, as
-    a spring standing on its seat).
+    a spring standing on its seat).  ``opacity`` 0..1 (None: opaque) lets a
+    car body show what is under it.
     """
 
     kind: str
@@ -66,6 +66,7 @@ class Visual:
     scale_signal: str | None = None
     name: str | None = None
     anchor: str = "center"
+    opacity: float | None = None
 
 
 class VizError(ValueError):
@@ -203,6 +204,8 @@ def _check_visual(v: Visual, i: int) -> None:
         raise VizError(f"{lab}: anchor must be 'center' or 'base', got {v.anchor!r}")
     if v.anchor == "base" and v.kind != "cylinder":
         raise VizError(f"{lab}: anchor='base' is only supported for cylinders")
+    if v.opacity is not None and not (0.0 <= float(v.opacity) <= 1.0):
+        raise VizError(f"{lab}: opacity must be in 0..1 (or None), got {v.opacity!r}")
     if v.color_range is not None and len(tuple(v.color_range)) != 2:
         raise VizError(f"{lab}: color_range must be (low, high), got {v.color_range!r}")
 
@@ -334,12 +337,14 @@ class Scene:
         sc = server.scene
         for v, node in zip(self.visuals, _node_names(self.visuals)):
             color = _rgb255(v.color)
+            opacity = None if v.opacity is None else float(v.opacity)
             if v.kind == "box":
-                h = sc.add_box(node, color=color, dimensions=tuple(float(s) for s in v.size))
+                h = sc.add_box(node, color=color, dimensions=tuple(float(s) for s in v.size), opacity=opacity)
             elif v.kind == "cylinder":
-                h = sc.add_cylinder(node, radius=float(v.size[0]), height=float(v.size[1]), color=color)
+                h = sc.add_cylinder(node, radius=float(v.size[0]), height=float(v.size[1]), color=color,
+                                    opacity=opacity)
             elif v.kind == "sphere":
-                h = sc.add_icosphere(node, radius=float(v.size[0]), color=color)
+                h = sc.add_icosphere(node, radius=float(v.size[0]), color=color, opacity=opacity)
             else:
                 vert, faces = v.mesh
                 h = sc.add_mesh_simple(
@@ -347,6 +352,7 @@ class Scene:
                     vertices=np.asarray(vert, dtype=np.float32),
                     faces=np.asarray(faces, dtype=np.uint32),
                     color=color,
+                    opacity=opacity,
                 )
             self.handles.append(h)
 
@@ -422,10 +428,31 @@ def build_scene(server, visuals: Iterable[Visual]) -> Scene:
 _UP = {"+x", "+y", "+z", "-x", "-y", "-z"}
 
 
-def _setup_view(server, scene: Scene, res, up: str) -> None:
+def _check_camera(camera):
+    if camera is None:
+        return None
+    try:
+        pos, look = (tuple(float(x) for x in c) for c in camera)
+    except (TypeError, ValueError):
+        pos = look = ()
+    if len(pos) != 3 or len(look) != 3 or not all(map(math.isfinite, pos + look)) or pos == look:
+        raise VizError(f"camera must be ((x, y, z) position, (x, y, z) look-at point), two different points, "
+                       f"got {camera!r}")
+    return pos, look
+
+
+def _setup_view(server, scene: Scene, res, up: str, camera=None) -> None:
     if up not in _UP:
         raise VizError(f"up must be one of {sorted(_UP)}, got {up!r}")
     server.scene.set_up_direction(up)
+    if camera is not None:
+        pos, look = camera
+        dist = math.dist(pos, look)
+        server.initial_camera.look_at = look
+        server.initial_camera.position = pos
+        server.initial_camera.near = max(dist * 1e-3, 1e-4)
+        server.initial_camera.far = max(dist * 100.0, 10.0)
+        return
     lo, hi = scene.bounds(res)
     center = 0.5 * (lo + hi)
     radius = max(float(np.linalg.norm(hi - lo)) * 0.5, 0.05)
@@ -630,6 +657,7 @@ def serve(
     signals: Sequence[str] = (),
     block: bool = True,
     up: str = "+z",
+    camera=None,
 ):
     """Live playback of ``res`` in the browser.
 
@@ -638,7 +666,9 @@ def serve(
     play/pause, speed and loop controls, and one plot per name in
     ``signals`` beside the scene.  With ``block=False`` returns the running
     :class:`viser.ViserServer` at once (call ``.stop()`` on it); otherwise
-    serves until Ctrl-C.  ``up`` is the world's up axis (``"+z"``, ``"+y"``...).
+    serves until Ctrl-C.  ``up`` is the world's up axis (``"+z"``, ``"+y"``...);
+    ``camera=((x, y, z), (x, y, z))`` the initial camera position and the point
+    it looks at (default: a view fitting all shapes).
     """
     _import_viser()
     import viser
@@ -656,12 +686,13 @@ def serve(
     for i, v in enumerate(visuals):
         _check_visual(v, i)
     _tracks(res, visuals)
+    camera = _check_camera(camera)
 
     server = viser.ViserServer(host=host, port=0 if port is None else int(port), verbose=False)
     player = None
     try:
         scene = build_scene(server, visuals)
-        _setup_view(server, scene, res, up)
+        _setup_view(server, scene, res, up, camera)
         _add_ground(server, up)
         scene.update(res, 0)
         player = _Player(server, scene, res, t, signals, ys)
@@ -701,24 +732,8 @@ def serve(
 
 
 def _atomic_write(path: str | os.PathLike, data: bytes) -> Path:
-    path = Path(path)
-    folder = path.parent if str(path.parent) else Path(".")
-    folder.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-            f.flush()
-            os.fsync(f.fileno())
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
-    return path
+    from .codegen import atomic_write
+    return atomic_write(path, data)
 
 
 def _standalone_html(recording: bytes, title: str = "acausal recording") -> str:
@@ -748,6 +763,7 @@ def record(
     html_path: str | os.PathLike | None = None,
     fps: float = 30,
     up: str = "+z",
+    camera=None,
 ) -> bytes:
     """Record the animation of ``res`` without a browser.
 
@@ -755,7 +771,8 @@ def record(
     real time) and writes the viser recording to ``viser_path`` (``.viser``)
     and/or a self-contained ``html_path`` that plays in a browser straight
     from the file system.  Files are written atomically.  Returns the
-    recording bytes (the ``.viser`` content).
+    recording bytes (the ``.viser`` content).  ``up`` and ``camera`` as for
+    :func:`serve`.
     """
     _import_viser()
     import viser
@@ -767,11 +784,12 @@ def record(
     for i, v in enumerate(visuals):
         _check_visual(v, i)
     _tracks(res, visuals)
+    camera = _check_camera(camera)
 
     server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
     try:
         scene = build_scene(server, visuals)
-        _setup_view(server, scene, res, up)
+        _setup_view(server, scene, res, up, camera)
         _add_ground(server, up)
         scene.update(res, 0)
         ser = server.get_scene_serializer()

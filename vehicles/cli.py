@@ -3,6 +3,8 @@
     metro rig stiffness [--out DIR]     the paper's four stiffness tests: table + figures
     metro rig sweep [--out DIR]         dynamic stiffness / loss angle sweep per orifice diameter
     metro rig levelling [--out DIR]     load-step levelling and a deflated spring
+    metro rig secondary [--record OUT.viser] [--html OUT.html] [--serve]
+                                        car body on four air springs on two driven bogie frames
 
 Rig subcommands live in the ``RIG_COMMANDS`` registry: another module adds one with
 ``register_rig("secondary", add_arguments, run, help="...")`` (or by adding to the dict) before
@@ -122,9 +124,60 @@ def _levelling_run(args) -> int:
     return 0
 
 
+# -- secondary suspension --------------------------------------------------------------------------
+def _secondary_args(p):
+    _out_arg(p)
+    p.add_argument("--record", metavar="OUT.viser", help="write the 3-D recording (viser format) here")
+    p.add_argument("--html", metavar="OUT.html", help="write a self-contained HTML player of the recording here")
+    p.add_argument("--serve", action="store_true", help="play the run live in the browser (127.0.0.1)")
+    p.add_argument("--port", type=int, default=None, help="port for --serve (default: a free one)")
+    p.add_argument("--t-end", type=float, default=20.0, help="simulated time [s] (default 20)")
+    p.add_argument("--roll", type=float, default=2.0, help="roll of bogie 1 [deg], a track twist (default 2)")
+    p.add_argument("--t-roll", type=float, default=8.0, help="start of the roll ramp [s] (default 8)")
+    p.add_argument("--fill", type=float, default=0.9,
+                   help="start pressure as a fraction of the levelled gauge pressure (default 0.9: starts low)")
+    p.add_argument("--fps", type=float, default=30.0, help="frames per simulated second of the recording")
+
+
+def _secondary_run(args) -> int:
+    import math
+    import time as _time
+
+    from . import secondary
+    if not 0.0 < args.t_end <= 600.0:
+        print(f"metro rig secondary: --t-end must be in (0, 600] s, got {args.t_end}", file=sys.stderr)
+        return 2
+    t0 = _time.perf_counter()
+    cm = secondary.compiled_secondary_rig()
+    t1 = _time.perf_counter()
+    res = secondary.run_secondary(t_end=args.t_end, fill=args.fill, roll=math.radians(args.roll),
+                                  t_roll=args.t_roll, T_roll=3.0)
+    t2 = _time.perf_counter()
+    text = secondary.summary(res)
+    print(text)
+    print(f"compile {t1 - t0:.1f} s, simulate {args.t_end:g} s in {t2 - t1:.2f} s "
+          f"({args.t_end / (t2 - t1):.1f}x real time)")
+    os.makedirs(args.out, exist_ok=True)
+    res.to_csv(os.path.join(args.out, "secondary.csv"), names=secondary.SUMMARY_SIGNALS)
+    with open(os.path.join(args.out, "secondary.txt"), "w") as fh:
+        fh.write(text + "\n")
+    if args.record or args.html:
+        secondary.write_recordings(res, cm, viser_path=args.record, html_path=args.html, fps=args.fps)
+        for p in (args.record, args.html):
+            if p:
+                print(f"wrote {p}")
+    if args.serve:
+        from acausal import viz
+        viz.serve(res, cm.visuals(), port=args.port, camera=secondary.CAMERA,
+                  signals=["spring_1l.bellows.p", "spring_1r.bellows.p", "dv_1.y", "body.r[2]"])
+    return 0
+
+
 register_rig("stiffness", _stiffness_args, _stiffness_run, "the paper's four stiffness tests")
 register_rig("sweep", _sweep_args, _sweep_run, "dynamic stiffness and loss angle vs frequency")
 register_rig("levelling", _levelling_args, _levelling_run, "levelling after a load step; deflated spring")
+register_rig("secondary", _secondary_args, _secondary_run,
+             "car body on four air springs on two driven bogies: levelling, twist, differential valves, 3-D recording")
 
 
 def build_parser() -> argparse.ArgumentParser:

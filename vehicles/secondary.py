@@ -105,11 +105,12 @@ class SecondaryRig(Component):
             _, _, x, y = _spring_geometry(rig, n)
             markers[n] = (x, y, -rig.h_cg)
         self.add("body", RigidBody(m=rig.body_mass, I=list(rig.inertia), markers=markers,
-                                   r=[0.0, 0.0, rig.z_seat + METRO_AIRSPRING.h0 + rig.h_cg],
-                                   shape=("box", (19.0, 2.8, 2.9), (0.75, 0.78, 0.82), (0.0, 0.0, 0.75))))
+                                   r=[0.0, 0.0, rig.z_seat + METRO_AIRSPRING.h0 + rig.h_cg]))
+        self._rig = rig
         for b, sign in BOGIES.items():
+            seats = {s: (0.0, y * rig.b_spring, 0.0) for s, y in SIDES.items()}
             bogie = self.add(f"bogie{b}", RigBogie(
-                x0=sign * rig.x_bogie, z0=rig.z_seat, markers={s: (0.0, y * rig.b_spring, 0.0) for s, y in SIDES.items()},
+                x0=sign * rig.x_bogie, z0=rig.z_seat, markers=seats,
                 shape=("box", (2.6, 2.3, 0.25), (0.20, 0.22, 0.25), (0.0, 0.0, -0.125))))
             dv = self.add(f"dv_{b}", DifferentialValve())
             for s in SIDES:
@@ -122,6 +123,21 @@ class SecondaryRig(Component):
                 self.connect(lv.supply, self.supply.port)
                 self.connect(lv.exhaust, self.atm.port)
                 self.connect(lv.spring, spring.aux, dv.a if s == "l" else dv.b)
+
+
+    def visuals(self):
+        from acausal.viz import Visual
+        # the car body (19 m x 2.8 m x 2.9 m, floor 0.15 m above the top plates) drawn translucent over a
+        # solid underframe, so the air springs below stay visible
+        floor = 0.15 - self._rig.h_cg
+        return [Visual(kind="box", frame="body", size=(19.0, 2.8, 2.9), offset=(0.0, 0.0, floor + 1.45),
+                       color=(0.72, 0.76, 0.82), opacity=0.3, name="body.shell"),
+                Visual(kind="box", frame="body", size=(19.0, 2.6, 0.12), offset=(0.0, 0.0, floor + 0.06),
+                       color=(0.45, 0.47, 0.52), name="body.underframe")]
+
+
+#: initial view of the recordings: bogie 1 and its two air springs, from the front left
+CAMERA = ((10.5, 5.0, 1.5), (6.0, 0.0, 0.8))
 
 
 # ---------------------------------------------------------------------------------------------------
@@ -197,6 +213,12 @@ def demo_run(**overrides):
     return run_secondary(**dict(DEMO, **overrides))
 
 
+#: the signals written to secondary.csv by ``metro rig secondary``
+SUMMARY_SIGNALS = (["body.r[2]", "body.w[0]", "body.w[1]"]
+                   + [f"{n}.{k}" for n in SPRINGS for k in ("dz", "fz", "bellows.p")]
+                   + [f"dv_{b}.{k}" for b in BOGIES for k in ("y", "m_flow")])
+
+
 def summary(res) -> str:
     """A short text account of a run: heights, pressures and differential-valve activity."""
     lines = [f"{'spring':<10} {'dz end [mm]':>12} {'p_g end [kPa]':>14} {'p_g max [kPa]':>14}"]
@@ -217,8 +239,8 @@ def summary(res) -> str:
 def write_recordings(res, compiled, viser_path=None, html_path=None, fps: float = 30.0):
     """Write the 3-D recording of a run (.viser and/or self-contained .html), atomically."""
     from acausal import viz
-    return viz.record(res, compiled.visuals(), viser_path=viser_path, html_path=html_path, fps=fps)
+    return viz.record(res, compiled.visuals(), viser_path=viser_path, html_path=html_path, fps=fps, camera=CAMERA)
 
 
 __all__ = ["SecondaryRig", "SecondaryRigData", "RigBogie", "RIG_DATA", "SPRINGS", "compiled_secondary_rig",
-           "rig_params", "run_secondary", "demo_run", "summary", "write_recordings"]
+           "rig_params", "run_secondary", "demo_run", "summary", "write_recordings", "SUMMARY_SIGNALS"]
