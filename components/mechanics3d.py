@@ -197,6 +197,7 @@ def _check_groups(nodes):
     groups = {}
     for i in frames:
         groups.setdefault(find(i), []).append(frames[i])
+    undriven = []
     for members in groups.values():
         drivers = [f for f in members if f._name in getattr(f._parent, "_driving_frames", lambda: ())()]
         passive = [f for f in members if getattr(f._parent, "_frame_element", False) and f not in drivers]
@@ -211,10 +212,13 @@ def _check_groups(nodes):
                 f"BumpStop, a FrameForceElement) between them, or merge the two bodies into one RigidBody "
                 f"with markers.")
         if passive and not drivers:
-            names = ", ".join(f"'{f.path}'" for f in passive[:4])
-            raise ModelError(
-                f"force-element frame(s) {names} are not connected to anything that defines a frame's motion; "
-                f"connect them to a RigidBody frame or marker, a FixedFrame, the World or a PrescribedMotion")
+            undriven.append(" + ".join(f"'{f.path}'" for f in passive))
+    if undriven:
+        more = f" (and {len(undriven) - 6} more)" if len(undriven) > 6 else ""
+        raise ModelError(
+            f"force-element frame(s) {', '.join(undriven[:6])}{more} are not connected to anything that defines "
+            f"a frame's motion ('+' joins frames connected to each other); connect each to a RigidBody frame or "
+            f"marker, a FixedFrame, the World or a PrescribedMotion")
 
 
 class _Mech3D(Component):

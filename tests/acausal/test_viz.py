@@ -132,6 +132,35 @@ def test_update_sets_pose_colour_height(server):
         scene.update(res, 201)
 
 
+def test_base_anchored_cylinder_grows_from_its_seat(server):
+    # an air spring standing on a rotating body: the bottom face stays at the frame's point, the centre
+    # is half the current height along the frame's z axis
+    res = moving_box_result()
+    tilt = 0.3
+    res._d["body.q[0]"] = np.full(res.t.size, np.cos(tilt / 2))      # rotated about x by 0.3 rad
+    res._d["body.q[1]"] = np.full(res.t.size, np.sin(tilt / 2))
+    res._d["body.q[3]"] = np.zeros(res.t.size)
+    vis = Visual("cylinder", "body", size=(0.1, 0.2), offset=(0.0, 0.5, 0.0), anchor="base",
+                 scale_signal="spring.h", opacity=0.5)
+    scene = viz.build_scene(server, [vis])
+    for k in (0, 50, 150):
+        scene.update(res, k)
+        h = res["spring.h"][k]
+        seat = np.array([res["body.r[0]"][k], 0.0, 0.15]) + np.array([0.0, 0.5 * np.cos(tilt), 0.5 * np.sin(tilt)])
+        axis = np.array([0.0, -np.sin(tilt), np.cos(tilt)])
+        np.testing.assert_allclose(scene.handles[0].position, seat + 0.5 * h * axis, atol=1e-12)
+        np.testing.assert_allclose(scene.handles[0].height, h)
+    with pytest.raises(VizError, match="anchor='base' is only supported for cylinders"):
+        viz.build_scene(server, [Visual("box", "body", size=(1, 1, 1), anchor="base")])
+    with pytest.raises(VizError, match="opacity must be in 0..1"):
+        viz.build_scene(server, [Visual("box", "body", size=(1, 1, 1), opacity=2.0)])
+
+
+def test_camera_is_checked():
+    with pytest.raises(VizError, match="camera must be"):
+        viz.record(moving_box_result(), box_visuals(), camera=((0, 0, 1), (0, 0)))
+
+
 @pytest.mark.parametrize(
     "visual, message",
     [

@@ -81,3 +81,31 @@ def test_roll_input_opens_differential_valve_only_above_set_pressure_difference(
     for b in ("1", "2"):
         dp, y, _ = _dp_and_opening(small, b)
         assert np.all(y == 0) and np.abs(dp).max() < 0.1 * AS.dv_set
+
+
+def test_air_springs_are_drawn_with_their_height_and_pressure(settled):
+    from acausal import viz
+    visuals = secondary.compiled_secondary_rig().visuals()
+    bellows = {v.name: v for v in visuals if v.name and v.name.endswith(".bellows")}
+    assert sorted(bellows) == sorted(f"{n}.bellows" for n in SPRINGS)
+    tracks = dict(zip([v.name for v in visuals], viz._tracks(settled, visuals)))
+    for n in SPRINGS:
+        tr = tracks[f"{n}.bellows"]
+        np.testing.assert_allclose(tr.height, settled[f"{n}.h"])                 # drawn compression
+        seat = np.column_stack([settled[f"{n}.base.r[{j}]"] for j in range(3)])
+        np.testing.assert_allclose(tr.pos[:, 2] - seat[:, 2], tr.height / 2, atol=1e-12)  # stands on its seat
+        assert len({tuple(c) for c in tr.rgb}) > 5                               # colour follows the pressure
+
+
+def test_cli_writes_summary_and_both_recordings(tmp_path):
+    from vehicles.cli import main
+    out = tmp_path / "out"
+    rec, html = tmp_path / "rig.viser", tmp_path / "rig.html"
+    assert main(["rig", "secondary", "--out", str(out), "--t-end", "2", "--t-roll", "0.5", "--fps", "10",
+                 "--record", str(rec), "--html", str(html)]) == 0
+    assert "differential valve 1" in (out / "secondary.txt").read_text()
+    header = (out / "secondary.csv").read_text().splitlines()[0].split(",")
+    assert "spring_1l.bellows.p" in header and "dv_1.y" in header
+    assert rec.stat().st_size > 2_000
+    assert "__VISER_EMBED_DATA__" in html.read_text()
+    assert main(["rig", "secondary", "--t-end", "-1"]) == 2
