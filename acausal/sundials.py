@@ -57,7 +57,9 @@ def integrate(state, model, t0, t_end, x, t_eval, rtol, atol, max_step, p, n_par
         if getattr(sol, "t_events", None) is not None and len(sol.t_events) and t_last < t_end:
             which = np.flatnonzero(np.asarray(sol.i_events)[-1])
             t_ev = float(np.asarray(sol.t_events).ravel()[-1])
-            x = on_event(t_ev, np.array(sol.y_events[-1], dtype=float), int(which[0]))
+            x = np.array(sol.y_events[-1], dtype=float)
+            for k in which:      # every relation that crossed at this time (symmetric parts cross together)
+                x = on_event(t_ev, x, int(k))
             times.append(t_ev)
             states.append(x.copy())
             t = t_ev
