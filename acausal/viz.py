@@ -17,6 +17,8 @@ viser is imported lazily: ``import acausal.viz`` works without it.
 from __future__ import annotations
 
 import base64
+import contextlib
+import io
 import math
 import os
 import re
@@ -786,7 +788,8 @@ def record(
     _tracks(res, visuals)
     camera = _check_camera(camera)
 
-    server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
+    with contextlib.redirect_stdout(io.StringIO()):      # viser prints its URL banner unconditionally
+        server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
     try:
         scene = build_scene(server, visuals)
         _setup_view(server, scene, res, up, camera)
@@ -803,7 +806,8 @@ def record(
             ser.insert_sleep(dt)
         data = ser.serialize()
     finally:
-        server.stop()
+        with contextlib.redirect_stdout(io.StringIO()):
+            server.stop()
     if viser_path is not None:
         _atomic_write(viser_path, data)
     if html_path is not None:

@@ -145,3 +145,22 @@ class ForceSensor(Component):
 
     def equations(self):
         return [Eq(self.a.s, self.b.s), Eq(self.a.f + self.b.f, 0), Eq(self.y, self.a.f)]
+
+
+# The 3-D elements live in mechanics3d.py (this file holds the 1-D ones); they are re-exported here so
+# that ``from components.mechanics import RigidBody`` works as the layout in DESIGN.md promises.
+from .mechanics3d import (  # noqa: E402
+    BumpStop,
+    Bushing,
+    FixedFrame,
+    FrameForceElement,
+    FrameForceTorqueElement,
+    PointSpringDamper,
+    PrescribedMotion,
+    RigidBody,
+    World,
+)
+
+__all__ = ["Fixed", "Mass", "PartialCompliant", "Spring", "Damper", "SpringDamper", "Stop", "Position", "Force",
+           "PositionSensor", "ForceSensor", "World", "FixedFrame", "RigidBody", "PrescribedMotion",
+           "PointSpringDamper", "Bushing", "BumpStop", "FrameForceElement", "FrameForceTorqueElement"]
