@@ -418,13 +418,24 @@ class _nullcontext:
         return False
 
 
+def _visual_list(visuals) -> list:
+    """A list of Visuals from a list, a compiled model (``.visuals()``) or a component (``.all_visuals()``)."""
+    if hasattr(visuals, "all_visuals"):
+        return list(visuals.all_visuals())
+    if callable(getattr(visuals, "visuals", None)):
+        return list(visuals.visuals())
+    return list(visuals)
+
+
 def build_scene(server, visuals: Iterable[Visual]) -> Scene:
     """Add the shapes of ``visuals`` to a viser server.
 
     Returns a :class:`Scene`; ``scene.update(res, k)`` sets every shape to
     time index ``k`` of the result (position, orientation, colour, height).
+    ``visuals`` may also be a compiled model or a component: the visuals all
+    its parts declare.
     """
-    return Scene(server, list(visuals))
+    return Scene(server, _visual_list(visuals))
 
 
 _UP = {"+x", "+y", "+z", "-x", "-y", "-z"}
@@ -675,7 +686,7 @@ def serve(
     _import_viser()
     import viser
 
-    visuals = list(visuals)
+    visuals = _visual_list(visuals)
     t = _times(res)
     signals = [signals] if isinstance(signals, str) else list(signals)
     ys = []
@@ -769,6 +780,9 @@ def record(
 ) -> bytes:
     """Record the animation of ``res`` without a browser.
 
+    ``visuals``: a list of :class:`Visual`, or a compiled model or component
+    (the visuals all its parts declare; the same holds for :func:`serve`).
+
     Samples the result at ``fps`` frames per simulated second (played back in
     real time) and writes the viser recording to ``viser_path`` (``.viser``)
     and/or a self-contained ``html_path`` that plays in a browser straight
@@ -781,7 +795,7 @@ def record(
 
     if not (fps > 0 and math.isfinite(fps)):
         raise VizError(f"fps must be a positive number, got {fps!r}")
-    visuals = list(visuals)
+    visuals = _visual_list(visuals)
     t = _times(res)
     for i, v in enumerate(visuals):
         _check_visual(v, i)

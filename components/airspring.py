@@ -61,7 +61,7 @@ class DahlFriction(Component):
     F = Variable(0.0, unit="N", doc="friction force, acting against v (positive with v)")
 
     def equations(self):
-        return [sp.Eq(der(self.F), dahl_rate(self.F, self.v, self.F_c, self.x_f, self.v_eps))]
+        return [Eq(der(self.F), dahl_rate(self.F, self.v, self.F_c, self.x_f, self.v_eps))]
 
 
 class BalloonFriction(PartialCompliant):
@@ -78,8 +78,8 @@ class BalloonFriction(PartialCompliant):
 
     def equations(self):
         return self.compliant_equations() + [
-            sp.Eq(self.v, der(self.s_rel)),
-            sp.Eq(der(self.f), dahl_rate(self.f, self.v, self.F_c, self.x_f, self.v_eps))]
+            Eq(self.v, der(self.s_rel)),
+            Eq(der(self.f), dahl_rate(self.f, self.v, self.F_c, self.x_f, self.v_eps))]
 
 
 # ---------------------------------------------------------------------------------------------------
@@ -131,10 +131,10 @@ class Bellows(_RelativeMotion, PartialGasVolume):
         pg = self.p - self.p_atm
         k_lat = 2 * self.c_vy * pg + self.k_y0
         return self.gas_equations() + [
-            sp.Eq(self.A_e, self.area()),
-            sp.Eq(self.fz, pg * self.area()),
-            sp.Eq(self.fy, -k_lat * self.dy),
-            sp.Eq(self.fx, -k_lat * self.dx)]
+            Eq(self.A_e, self.area()),
+            Eq(self.fz, pg * self.area()),
+            Eq(self.fy, -k_lat * self.dy),
+            Eq(self.fx, -k_lat * self.dx)]
 
 
 class EmergencySpring(_RelativeMotion, Component):
@@ -159,11 +159,11 @@ class EmergencySpring(_RelativeMotion, Component):
         contact = pen > 0
         N = sp.Piecewise((self.k_z * pen, contact), (0, True))
         Fmax = self.mu * N + self.F_eps
-        eqs = [sp.Eq(self.pen, pen), sp.Eq(self.fz, N)]
+        eqs = [Eq(self.pen, pen), Eq(self.fz, N)]
         for F, v, f in ((self.Fsx, self.vx, self.fx), (self.Fsy, self.vy, self.fy)):
             rate = sp.Piecewise((self.k_y * (v - upper_abs(v, self.v_eps) * F / Fmax), contact),
                                 (-F / self.tau_free, True))
-            eqs += [sp.Eq(der(F), rate), sp.Eq(f, -F)]
+            eqs += [Eq(der(F), rate), Eq(f, -F)]
         return eqs
 
 
@@ -234,12 +234,12 @@ class AirSpring(_RelativeMotion, Component):
         eqs = []
         for part in (b, e):
             for k in ("dx", "dy", "dz", "vx", "vy", "vz"):
-                eqs.append(sp.Eq(getattr(part, k), getattr(self, k)))
-        eqs += [sp.Eq(self.friction_x.v, self.vx), sp.Eq(self.friction_y.v, self.vy),
-                sp.Eq(self.fz, b.fz + e.fz),
-                sp.Eq(self.fy, b.fy + e.fy - self.friction_y.F),
-                sp.Eq(self.fx, b.fx + e.fx - self.friction_x.F),
-                sp.Eq(self.h_err, self.dz),
+                eqs.append(Eq(getattr(part, k), getattr(self, k)))
+        eqs += [Eq(self.friction_x.v, self.vx), Eq(self.friction_y.v, self.vy),
+                Eq(self.fz, b.fz + e.fz),
+                Eq(self.fy, b.fy + e.fy - self.friction_y.F),
+                Eq(self.fx, b.fx + e.fx - self.friction_x.F),
+                Eq(self.h_err, self.dz),
                 connect(self.main, b.port, self.orifice.a),
                 connect(self.orifice.b, self.reservoir.port, self.aux)]
         return eqs
@@ -262,13 +262,13 @@ class AirSpring1D(AirSpring):
     base_y = Flange()
 
     def mount_equations(self):
-        return [sp.Eq(self.dz, self.top_z.s - self.base_z.s - self.h0),
-                sp.Eq(self.vz, der(self.top_z.s) - der(self.base_z.s)),
-                sp.Eq(self.dy, self.top_y.s - self.base_y.s),
-                sp.Eq(self.vy, der(self.top_y.s) - der(self.base_y.s)),
-                sp.Eq(self.dx, 0), sp.Eq(self.vx, 0),
-                sp.Eq(self.top_z.f, -self.fz), sp.Eq(self.base_z.f, self.fz),
-                sp.Eq(self.top_y.f, -self.fy), sp.Eq(self.base_y.f, self.fy)]
+        return [Eq(self.dz, self.top_z.s - self.base_z.s - self.h0),
+                Eq(self.vz, der(self.top_z.s) - der(self.base_z.s)),
+                Eq(self.dy, self.top_y.s - self.base_y.s),
+                Eq(self.vy, der(self.top_y.s) - der(self.base_y.s)),
+                Eq(self.dx, 0), Eq(self.vx, 0),
+                Eq(self.top_z.f, -self.fz), Eq(self.base_z.f, self.fz),
+                Eq(self.top_y.f, -self.fy), Eq(self.base_y.f, self.fy)]
 
 
 class AirSpring3D(AirSpring):

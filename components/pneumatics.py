@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from acausal import Component, Input, Parameter, Variable, der
+from acausal import Component, Eq, Input, Parameter, Variable, der
 from acausal.regularize import smooth_step
 
 from .interfaces import Flange, PneumaticPort
@@ -128,11 +128,11 @@ class PartialGasVolume(Component):
     def gas_equations(self):
         n, R = self.n, self.R
         T = self.T0 * (self.p / self.p_ref) ** ((n - 1) / n)
-        return [sp.Eq(self.port.p, self.p),
-                sp.Eq(self.V, self.volume()),
-                sp.Eq(self.T, T),
-                sp.Eq(self.m, self.p * self.V / (R * self.T)),
-                sp.Eq(der(self.p), n / self.volume() * (R * T * self.port.m_flow - self.p * self.volume_rate()))]
+        return [Eq(self.port.p, self.p),
+                Eq(self.V, self.volume()),
+                Eq(self.T, T),
+                Eq(self.m, self.p * self.V / (R * self.T)),
+                Eq(der(self.p), n / self.volume() * (R * T * self.port.m_flow - self.p * self.volume_rate()))]
 
     def equations(self):
         return self.gas_equations()
@@ -167,7 +167,7 @@ class Chamber(PartialGasVolume):
         return self.V0 + self.A * (self.flange.s - self.s0)
 
     def equations(self):
-        return self.gas_equations() + [sp.Eq(self.flange.f, -(self.p - self.p_amb) * self.A)]
+        return self.gas_equations() + [Eq(self.flange.f, -(self.p - self.p_amb) * self.A)]
 
 
 # ---------------------------------------------------------------------------------------------------
@@ -180,7 +180,7 @@ class Supply(Component):
     port = PneumaticPort()
 
     def equations(self):
-        return [sp.Eq(self.port.p, self.p)]
+        return [Eq(self.port.p, self.p)]
 
 
 class Atmosphere(Supply):
@@ -212,8 +212,8 @@ class PartialRestriction(Component):
         return sp.S.One
 
     def equations(self):
-        return [sp.Eq(self.a.m_flow, self.m_flow), sp.Eq(self.b.m_flow, -self.m_flow),
-                sp.Eq(self.m_flow, self.opening() * orifice_mass_flow(
+        return [Eq(self.a.m_flow, self.m_flow), Eq(self.b.m_flow, -self.m_flow),
+                Eq(self.m_flow, self.opening() * orifice_mass_flow(
                     self.a.p, self.b.p, self.area(), self.R, self.T, self.kappa, self.r_lam))]
 
 
@@ -237,8 +237,8 @@ class Pipe(Component):
 
     def equations(self):
         rho = (self.a.p + self.b.p) / (2 * self.R * self.T)
-        return [sp.Eq(self.a.m_flow, self.m_flow), sp.Eq(self.b.m_flow, -self.m_flow),
-                sp.Eq(self.m_flow, rho * sp.pi * self.d ** 4 / (128 * self.mu * self.L) * (self.a.p - self.b.p))]
+        return [Eq(self.a.m_flow, self.m_flow), Eq(self.b.m_flow, -self.m_flow),
+                Eq(self.m_flow, rho * sp.pi * self.d ** 4 / (128 * self.mu * self.L) * (self.a.p - self.b.p))]
 
 
 class DifferentialValve(PartialRestriction):
@@ -256,7 +256,7 @@ class DifferentialValve(PartialRestriction):
     def equations(self):
         dp = self.a.p - self.b.p
         return super().equations() + [
-            sp.Eq(self.y, smooth_step(dp - self.dp_set, self.band) + smooth_step(-dp - self.dp_set, self.band))]
+            Eq(self.y, smooth_step(dp - self.dp_set, self.band) + smooth_step(-dp - self.dp_set, self.band))]
 
 
 class LevellingValve(Component):
@@ -295,16 +295,16 @@ class LevellingValve(Component):
         x_ch = smooth_step(-self.e - self.dead_band, self.ramp)
         x_ex = smooth_step(self.e - self.dead_band, self.ramp)
         if self._lag:
-            open_eqs = [sp.Eq(self.tau * der(self.y_ch), x_ch - self.y_ch),
-                        sp.Eq(self.tau * der(self.y_ex), x_ex - self.y_ex)]
+            open_eqs = [Eq(self.tau * der(self.y_ch), x_ch - self.y_ch),
+                        Eq(self.tau * der(self.y_ex), x_ex - self.y_ex)]
         else:
-            open_eqs = [sp.Eq(self.y_ch, x_ch), sp.Eq(self.y_ex, x_ex)]
+            open_eqs = [Eq(self.y_ch, x_ch), Eq(self.y_ex, x_ex)]
         area = self.Cd * sp.pi * self.d ** 2 / 4
         args = (area, self.R, self.T, self.kappa, self.r_lam)
         q_ch = orifice_mass_flow(self.supply.p, self.spring.p, *args)
         q_ex = orifice_mass_flow(self.spring.p, self.exhaust.p, *args)
         return open_eqs + [
-            sp.Eq(self.supply.m_flow, self.y_ch * q_ch),
-            sp.Eq(self.exhaust.m_flow, -self.y_ex * q_ex),
-            sp.Eq(self.m_flow, self.y_ch * q_ch - self.y_ex * q_ex),
-            sp.Eq(self.spring.m_flow, -self.m_flow)]
+            Eq(self.supply.m_flow, self.y_ch * q_ch),
+            Eq(self.exhaust.m_flow, -self.y_ex * q_ex),
+            Eq(self.m_flow, self.y_ch * q_ch - self.y_ex * q_ex),
+            Eq(self.spring.m_flow, -self.m_flow)]

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 import sympy as sp
 
-from acausal import Component, Parameter, connect, time
+from acausal import Component, Eq, Parameter, connect, time
 from components.airspring import AirSpring1D, airspring_modifiers
 from components.interfaces import Flange
 from components.mechanics import Damper, Fixed, Mass
@@ -52,7 +52,7 @@ class SineDisplacement(Component):
     flange = Flange()
 
     def equations(self):
-        return [sp.Eq(self.flange.s, self.s0 + self.amp * sp.sin(2 * sp.pi * self.freq * time))]
+        return [Eq(self.flange.s, self.s0 + self.amp * sp.sin(2 * sp.pi * self.freq * time))]
 
 
 class StepForce(Component):
@@ -63,7 +63,7 @@ class StepForce(Component):
     flange = Flange()
 
     def equations(self):
-        return [sp.Eq(self.flange.f, -sp.Piecewise((0, time < self.t_step), (self.F, True)))]
+        return [Eq(self.flange.f, -sp.Piecewise((0, time < self.t_step), (self.F, True)))]
 
 
 class StiffnessRig(Component):

@@ -239,7 +239,7 @@ def summary(res) -> str:
 def write_recordings(res, compiled, viser_path=None, html_path=None, fps: float = 30.0):
     """Write the 3-D recording of a run (.viser and/or self-contained .html), atomically."""
     from acausal import viz
-    return viz.record(res, compiled.visuals(), viser_path=viser_path, html_path=html_path, fps=fps, camera=CAMERA)
+    return viz.record(res, compiled, viser_path=viser_path, html_path=html_path, fps=fps, camera=CAMERA)
 
 
 __all__ = ["SecondaryRig", "SecondaryRigData", "RigBogie", "RIG_DATA", "SPRINGS", "compiled_secondary_rig",

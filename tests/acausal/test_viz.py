@@ -156,6 +156,23 @@ def test_base_anchored_cylinder_grows_from_its_seat(server):
         viz.build_scene(server, [Visual("box", "body", size=(1, 1, 1), opacity=2.0)])
 
 
+def test_scene_from_a_compiled_model(server):
+    # the visuals every part declares: a body's shape and a prescribed frame's shape with an offset
+    from acausal import Component, time
+    from components.mechanics3d import PrescribedMotion, RigidBody
+
+    m = Component(name="two_shapes")
+    m.add("body", RigidBody(g=[0.0, 0.0, -9.81], shape=("sphere", (0.1,), RED)))
+    m.add("shaker", PrescribedMotion(position=(0.5 * time, 0.0, 0.0), shape=("box", (1, 1, 1), RED, (0, 0, -0.5))))
+    cm = m.compile()
+    res = cm.simulate(1.0, interval=0.5)
+    scene = viz.build_scene(server, cm)
+    assert [v.frame for v in scene.visuals] == ["body", "shaker.frame"]
+    scene.update(res, -1)
+    np.testing.assert_allclose(scene.handles[0].position, [0.0, 0.0, -9.81 / 2], atol=1e-6)   # free fall
+    np.testing.assert_allclose(scene.handles[1].position, [0.5, 0.0, -0.5], atol=1e-12)
+
+
 def test_camera_is_checked():
     with pytest.raises(VizError, match="camera must be"):
         viz.record(moving_box_result(), box_visuals(), camera=((0, 0, 1), (0, 0)))
