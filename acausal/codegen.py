@@ -25,8 +25,9 @@ import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
 from .declare import time
+from .sebridge import SymengineCodePrinter, SympyToSymengine
 
-GENERATOR_VERSION = "3"
+GENERATOR_VERSION = "5"
 
 
 class _Printer(PythonCodePrinter):
@@ -74,6 +75,34 @@ class _Printer(PythonCodePrinter):
         return f"({self.parenthesize(base, 100)}**{self.parenthesize(exp, 100)})"
 
 
+# Scalar functions with a restricted domain, as the generated code calls them: nan outside the domain
+# (like numpy's, which a hoisted sub-expression of an inactive Piecewise branch relies on) at the cost
+# of a Python call instead of a numpy ufunc call (8x less for a power of a float).
+HELPER_SOURCE = """
+def _sqrt(v):
+    return math.sqrt(v) if v >= 0.0 else math.nan
+
+
+def _pow(v, e):
+    return v ** e if v >= 0.0 else math.nan
+
+
+def _log(v):
+    if v > 0.0:
+        return math.log(v)
+    return -math.inf if v == 0.0 else math.nan
+
+
+def _sign(v):
+    if v > 0.0:
+        return 1.0
+    if v < 0.0:
+        return -1.0
+    return 0.0 if v == 0.0 else v
+"""
+HELPERS = ("_sqrt", "_pow", "_log", "_sign")
+
+
 class _Symbols:
     """The symengine side: every argument symbol gets a safe name _a<k>, printed as x[i], p[j], ..."""
 
@@ -89,30 +118,26 @@ class _Symbols:
             k = len(self.safe)
             self.safe[sym] = se.Symbol(f"_a{k}")
             self.names[f"_a{k}"] = printed
-        self._subs = {se.Symbol(s.name): v for s, v in self.safe.items()}
+
+        self._to_se = SympyToSymengine(self.safe)   # one converter: sub-trees shared across functions
 
     def convert(self, exprs):
-        exprs = list(exprs)
-        if not exprs:
-            return []
-        try:   # one matrix, so the substitution map crosses into symengine once
-            mat = se.DenseMatrix(len(exprs), 1, [se.sympify(e) for e in exprs]).xreplace(self._subs)
-            return [mat[k, 0] for k in range(len(exprs))]
-        except Exception:  # noqa: BLE001 - anything symengine cannot hold goes through sympy
-            return [se.sympify(sp.sympify(e).xreplace(self.safe)) for e in exprs]
+        return [self._to_se(sp.sympify(e)) for e in exprs]
 
 
 def _function(name, exprs, syms: _Symbols):
     """Source of one function writing the (symengine) exprs into out[0..n-1], with CSE."""
     lines = [f"def {name}(t, x, z, p, u, out):"]
-    printer = _Printer(dict(syms.names))
+    names = dict(syms.names)
+    general = _Printer(names)     # sympy's printer, for node types the direct printer does not know
+    printer = SymengineCodePrinter(names, fallback=lambda e: general.doprint(_to_sympy(e)))
     if exprs:
         repl, reduced = se.cse(list(exprs))
         for k, (sym, val) in enumerate(repl):
-            printer._names[str(sym)] = f"_c{k}"
-            lines.append(f"    _c{k} = {printer.doprint(_to_sympy(val))}")
+            names[str(sym)] = f"_c{k}"
+            lines.append(f"    _c{k} = {printer.doprint(val)}")
         for k, e in enumerate(reduced):
-            lines.append(f"    out[{k}] = {printer.doprint(_to_sympy(e))}")
+            lines.append(f"    out[{k}] = {printer.doprint(e)}")
     lines.append("    return out")
     return "\n".join(lines)
 
@@ -146,7 +171,7 @@ def generate(sys_):
     z = [S[s] for s in sys_.z]
     u = [S[s] for s in sys_.inputs]
     f, g = syms.convert(sys_.f), syms.convert(sys_.g)
-    parts = ["import math", "import numpy as np", ""]
+    parts = ["import math", "import numpy as np", HELPER_SOURCE]
     meta = {}
     parts.append(_function("rhs", f, syms))
     for key, fname, exprs, wrt in (("fx_pattern", "f_x", f, x), ("gz_pattern", "g_z", g, z),
@@ -258,5 +283,7 @@ def load_functions(key: str, source: str, backend: str):
         mod = importlib.util.module_from_spec(spec)
         sys.modules[modname] = mod
         spec.loader.exec_module(mod)
+        for n in HELPERS:       # the functions resolve them from the module when they compile
+            setattr(mod, n, numba.njit(cache=True, fastmath=False)(getattr(mod, n)))
         return {n: numba.njit(cache=True, fastmath=False)(getattr(mod, n)) for n in FUNCTIONS}
     raise ValueError(f"unknown backend {backend!r}; choose 'python' or 'numba'")
