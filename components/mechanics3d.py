@@ -327,7 +327,7 @@ class PrescribedMotion(_Mech3D):
         position, angles = _vec(position), list(angles)
         # the angular velocity from dq/dt, differentiating with respect to placeholder angles (a source
         # may be a plain number)
-        s = sp.symbols("_roll _pitch _yaw", real=True)
+        s = (sp.Dummy("roll", real=True), sp.Dummy("pitch", real=True), sp.Dummy("yaw", real=True))
         qs = quat_from_cardan(*s)
         dq = sum((qs.diff(s[j]) * der(angles[j]) for j in range(3)), sp.zeros(4, 1))
         subs = dict(zip(s, angles))

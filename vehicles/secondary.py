@@ -124,16 +124,16 @@ class SecondaryRig(Component):
                 self.connect(lv.exhaust, self.atm.port)
                 self.connect(lv.spring, spring.aux, dv.a if s == "l" else dv.b)
 
-
     def visuals(self):
         from acausal.viz import Visual
         # the car body (19 m x 2.8 m x 2.9 m, floor 0.15 m above the top plates) drawn translucent over a
         # solid underframe, so the air springs below stay visible
         floor = 0.15 - self._rig.h_cg
-        return [Visual(kind="box", frame="body", size=(19.0, 2.8, 2.9), offset=(0.0, 0.0, floor + 1.45),
-                       color=(0.72, 0.76, 0.82), opacity=0.3, name="body.shell"),
-                Visual(kind="box", frame="body", size=(19.0, 2.6, 0.12), offset=(0.0, 0.0, floor + 0.06),
-                       color=(0.45, 0.47, 0.52), name="body.underframe")]
+        body = self.body.path
+        return [Visual(kind="box", frame=body, size=(19.0, 2.8, 2.9), offset=(0.0, 0.0, floor + 1.45),
+                       color=(0.72, 0.76, 0.82), opacity=0.3, name=f"{body}.shell"),
+                Visual(kind="box", frame=body, size=(19.0, 2.6, 0.12), offset=(0.0, 0.0, floor + 0.06),
+                       color=(0.45, 0.47, 0.52), name=f"{body}.underframe")]
 
 
 #: initial view of the recordings: bogie 1 and its two air springs, from the front left
