@@ -264,8 +264,26 @@ def load_cached(key: str):
         return None
 
 
-def load_functions(key: str, source: str, backend: str):
-    """Make the callables from the source: exec for 'python', a file-backed module for 'numba'."""
+# numba backend: which functions are compiled. numba's compile time grows with a function's size (about
+# a quarter of a second per kB of source: a 130 kB Jacobian takes a minute), so the solver's per-step
+# functions are always compiled, the Jacobians only up to a size (beyond it their Python version is
+# evaluated, once per Jacobian update), and what runs once per output sample, event or linearization
+# (observed, f_u, g_u, when_conditions, reinit_values) stays Python.
+NUMBA_HOT = ("rhs", "g", "zero_crossings")
+NUMBA_IF_SMALL = ("f_x", "g_z", "g_x", "f_z")
+NUMBA_MAX_JACOBIAN_SOURCE = 40_000
+
+
+def _function_sizes(source: str) -> dict:
+    sizes = {}
+    for chunk in source.split("\ndef ")[1:]:
+        sizes[chunk[: chunk.index("(")]] = len(chunk)
+    return sizes
+
+
+def load_functions(key: str, source: str, backend: str, jit: str = "auto"):
+    """Make the callables from the source: exec for 'python', a file-backed module for 'numba' (see
+    NUMBA_HOT for which functions numba compiles with ``jit="auto"``; ``jit="all"``: every one)."""
     if backend == "python":
         ns: dict = {}
         exec(compile(source, f"<acausal model {key}>", "exec"), ns)
@@ -285,5 +303,11 @@ def load_functions(key: str, source: str, backend: str):
         spec.loader.exec_module(mod)
         for n in HELPERS:       # the functions resolve them from the module when they compile
             setattr(mod, n, numba.njit(cache=True, fastmath=False)(getattr(mod, n)))
-        return {n: numba.njit(cache=True, fastmath=False)(getattr(mod, n)) for n in FUNCTIONS}
+        fns = load_functions(key, source, "python")
+        sizes = _function_sizes(source)
+        for n in FUNCTIONS:
+            if jit == "all" or n in NUMBA_HOT or (n in NUMBA_IF_SMALL
+                                                   and sizes.get(n, 0) <= NUMBA_MAX_JACOBIAN_SOURCE):
+                fns[n] = numba.njit(cache=True, fastmath=False)(getattr(mod, n))
+        return fns
     raise ValueError(f"unknown backend {backend!r}; choose 'python' or 'numba'")

@@ -26,8 +26,17 @@ class SimulationError(ModelError):
     """The solver or a nonlinear solve failed; the message says when, and which variables."""
 
 
-def compile_model(component, backend: str = "python", cache: bool = True):
-    """Compile a component tree into a CompiledModel."""
+def compile_model(component, backend: str = "python", cache: bool = True, jit: str = "auto"):
+    """Compile a component tree into a CompiledModel.
+
+    ``backend``: "python" (exec'd source, builds at once) or "numba" (compiled on first use, kept in
+    numba's disk cache). ``jit`` (numba only): "auto" compiles the per-step functions and the Jacobians
+    up to a size (codegen.NUMBA_MAX_JACOBIAN_SOURCE; a large Jacobian can take minutes to compile),
+    "all" compiles every function."""
+    if backend not in ("python", "numba"):
+        raise ModelError(f"unknown backend {backend!r}; choose 'python' or 'numba'")
+    if jit not in ("auto", "all"):
+        raise ModelError(f"jit={jit!r}: choose 'auto' (per-step functions and small Jacobians) or 'all'")
     global COMPILE_COUNT
     t0 = _time.perf_counter()
     flat = flatten(component)
@@ -49,7 +58,7 @@ def compile_model(component, backend: str = "python", cache: bool = True):
     else:
         source, meta = hit
         from_cache = True
-    fns = codegen.load_functions(key, source, backend)
+    fns = codegen.load_functions(key, source, backend, jit=jit)
     compiled = CompiledModel(flat, meta, fns, key=key, backend=backend, from_cache=from_cache, source=source)
     compiled.component = component
     return compiled

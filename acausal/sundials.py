@@ -21,14 +21,16 @@ def integrate(state, model, t0, t_end, x, t_eval, rtol, atol, max_step, p, n_par
     n = model.n_states
     n_ev = model.n_modes + len(model.meta["when_directions"])
 
+    # CVODE hands read-only views of its vectors: a writable copy keeps the argument types the generated
+    # functions were compiled for (numba compiles a second time for read-only arrays)
     def rhs(t, y, yp):
-        yp[:] = state.rhs(t, np.asarray(y))
+        yp[:] = state.rhs(t, np.array(y))
 
     def jac(t, y, yp, JJ):
-        JJ[:, :] = state.jac(t, np.asarray(y)).toarray()
+        JJ[:, :] = state.jac(t, np.array(y)).toarray()
 
     def events(t, y, out):
-        yy = np.asarray(y)
+        yy = np.array(y)
         if model.n_modes:
             out[: model.n_modes] = state.crossings(t, yy)
         if n_ev > model.n_modes:

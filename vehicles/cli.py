@@ -137,6 +137,11 @@ def _secondary_args(p):
     p.add_argument("--fill", type=float, default=0.9,
                    help="start pressure as a fraction of the levelled gauge pressure (default 0.9: starts low)")
     p.add_argument("--fps", type=float, default=30.0, help="frames per simulated second of the recording")
+    p.add_argument("--backend", choices=("python", "numba"), default="python",
+                   help="generated-code backend (numba: the 'fast' extra; its first run compiles for a "
+                        "minute or more, later runs load numba's cache)")
+    p.add_argument("--method", choices=("BDF", "Radau", "LSODA", "CVODE"), default="BDF",
+                   help="integrator (CVODE: the 'fast' extra)")
 
 
 def _secondary_run(args) -> int:
@@ -148,10 +153,14 @@ def _secondary_run(args) -> int:
         print(f"metro rig secondary: --t-end must be in (0, 600] s, got {args.t_end}", file=sys.stderr)
         return 2
     t0 = _time.perf_counter()
-    cm = secondary.compiled_secondary_rig()
-    t1 = _time.perf_counter()
-    res = secondary.run_secondary(t_end=args.t_end, fill=args.fill, roll=math.radians(args.roll),
-                                  t_roll=args.t_roll, T_roll=3.0)
+    try:
+        cm = secondary.compiled_secondary_rig(args.backend)
+        t1 = _time.perf_counter()
+        res = secondary.run_secondary(t_end=args.t_end, fill=args.fill, roll=math.radians(args.roll),
+                                      t_roll=args.t_roll, T_roll=3.0, backend=args.backend, method=args.method)
+    except ImportError as exc:           # numba or scikit-sundae asked for but not installed
+        print(f"metro rig secondary: {exc}", file=sys.stderr)
+        return 2
     t2 = _time.perf_counter()
     text = secondary.summary(res)
     print(text)

@@ -146,11 +146,11 @@ CAMERA = ((10.5, 5.0, 1.5), (6.0, 0.0, 0.8))
 _COMPILED = {}
 
 
-def compiled_secondary_rig(backend: str = "python"):
-    """The compiled SecondaryRig (compiled once per process and backend; cached on disk)."""
-    if backend not in _COMPILED:
-        _COMPILED[backend] = SecondaryRig(name="secondary_rig").compile(backend=backend)
-    return _COMPILED[backend]
+def compiled_secondary_rig(backend: str = "python", jit: str = "auto"):
+    """The compiled SecondaryRig (compiled once per process, backend and jit choice; cached on disk)."""
+    if (backend, jit) not in _COMPILED:
+        _COMPILED[backend, jit] = SecondaryRig(name="secondary_rig").compile(backend=backend, jit=jit)
+    return _COMPILED[backend, jit]
 
 
 def rig_params(data: MetroAirSpringData = METRO_AIRSPRING, rig: SecondaryRigData = RIG_DATA,
@@ -193,10 +193,10 @@ def rig_params(data: MetroAirSpringData = METRO_AIRSPRING, rig: SecondaryRigData
 
 
 def run_secondary(t_end: float = 20.0, interval: float = 0.02, backend: str = "python", method: str = "BDF",
-                  rtol: float = 1e-6, atol: float = 1e-8, params: dict | None = None, **kw):
+                  rtol: float = 1e-6, atol: float = 1e-8, params: dict | None = None, jit: str = "auto", **kw):
     """Simulate the rig (``rig_params`` keywords; ``params`` overrides any parameter by its dotted name,
     e.g. ``{"dv_1.dp_set": 0.2e6}``) and return the Result."""
-    cm = compiled_secondary_rig(backend)
+    cm = compiled_secondary_rig(backend, jit)
     base, start = rig_params(**kw)
     params = dict(base, **(params or {}))
     return cm.simulate(t_end, params=params, start=start, interval=interval, method=method, rtol=rtol,
