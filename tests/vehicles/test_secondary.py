@@ -67,9 +67,11 @@ def test_roll_input_opens_differential_valve_only_above_set_pressure_difference(
         res = _twist(2.0, dp_set)
         for b in ("1", "2"):
             dp, y, mdot = _dp_and_opening(res, b)
+            # shut below the set difference (at an output row on the switching instant itself the opening
+            # is the cubic at ~1e-14 of its band: ~1e-28)
             closed = np.abs(dp) <= dp_set
-            assert np.all(y[closed] == 0) and np.all(mdot[closed] == 0)    # shut below the set difference
-            k = np.flatnonzero(y > 0)
+            assert np.all(y[closed] < 1e-12) and np.all(np.abs(mdot[closed]) < 1e-12)
+            k = np.flatnonzero(y > 1e-12)
             if k.size:
                 assert abs(dp[k[0]]) > dp_set
                 assert np.abs(dp[k[0]:]).max() < dp_set + band          # once open it caps the difference
