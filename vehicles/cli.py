@@ -203,7 +203,13 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
-    return int(args._run(args) or 0)
+    from acausal import ModelError
+    from acausal.viz import VizError
+    try:
+        return int(args._run(args) or 0)
+    except (ModelError, VizError) as exc:     # a model, simulation or drawing problem: say it, no traceback
+        print(f"metro rig {args.rig}: {type(exc).__name__}: {exc}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 import sympy as sp
 
-from acausal import Component, Parameter, time
+from acausal import Component, ModelError, Parameter, time
 from components.airspring import AirSpring3D, airspring_modifiers
 from components.mechanics3d import PrescribedMotion, RigidBody
 from components.pneumatics import Atmosphere, DifferentialValve, LevellingValve, Supply
@@ -164,6 +164,9 @@ def rig_params(data: MetroAirSpringData = METRO_AIRSPRING, rig: SecondaryRigData
     ``bogie_roll[0]`` and on bogie 2 times ``bogie_roll[1]`` (default: bogie 1 only, a track twist).
     ``amp_z``/``freq_z``: vertical sine of both bogies. ``y_cg``: lateral offset of the car body's centre
     of gravity (m, + left), moving the load to one side."""
+    if not fill >= 0.0:
+        raise ModelError(f"secondary rig: fill={fill!r} is the start gauge pressure as a fraction of the levelled "
+                         f"one; give a number >= 0 (0: springs at atmospheric pressure, 1: levelled)")
     params, start = {}, {}
     p_level = data.p_abs(rig.load_per_spring)
     p_start = data.p_atm + fill * data.p_gauge(rig.load_per_spring)

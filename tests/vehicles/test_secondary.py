@@ -111,3 +111,10 @@ def test_cli_writes_summary_and_both_recordings(tmp_path):
     assert rec.stat().st_size > 2_000
     assert "__VISER_EMBED_DATA__" in html.read_text()
     assert main(["rig", "secondary", "--t-end", "-1"]) == 2
+
+
+def test_cli_reports_bad_input_without_traceback(tmp_path, capsys):
+    from vehicles.cli import main
+    code = main(["rig", "secondary", "--out", str(tmp_path), "--t-end", "1", "--fill", "-0.5"])
+    err = capsys.readouterr().err
+    assert code == 2 and "fill=-0.5" in err and ">= 0" in err and "Traceback" not in err
