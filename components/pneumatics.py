@@ -73,15 +73,19 @@ def orifice_mass_flow(p_a, p_b, area, R, T, kappa, r_lam):
     Saint-Venant nozzle with choking, upstream = the higher pressure, upstream temperature T; linear
     ``G (p_a - p_b)`` inside the band p_d/p_u > r_lam (both directions).
     """
-    C = nozzle_coefficient(area, R, T, kappa)
-    G = laminar_conductance(area, R, T, kappa, r_lam)
-    dp = p_a - p_b
-    # the three branches use only the two band-edge relations (no separate flow-direction relation),
-    # so a flow reversal inside the band triggers no event
-    return sp.Piecewise(
-        (G * dp, (p_b - r_lam * p_a > 0) & (p_a - r_lam * p_b > 0)),
-        (C * p_a * nozzle_psi(p_b / p_a, kappa), p_b - r_lam * p_a <= 0),
-        (-C * p_b * nozzle_psi(p_a / p_b, kappa), True))
+    # built unevaluated: sympy's simplification on construction (assumption queries on the symbolic
+    # powers of kappa) cost 50 ms per orifice, most of flattening a pneumatic network; the compiler and
+    # the code generator evaluate the expression anyway
+    with sp.evaluate(False):
+        C = nozzle_coefficient(area, R, T, kappa)
+        G = laminar_conductance(area, R, T, kappa, r_lam)
+        dp = p_a - p_b
+        # the three branches use only the two band-edge relations (no separate flow-direction relation),
+        # so a flow reversal inside the band triggers no event
+        return sp.Piecewise(
+            (G * dp, (p_b - r_lam * p_a > 0) & (p_a - r_lam * p_b > 0)),
+            (C * p_a * nozzle_psi(p_b / p_a, kappa), p_b - r_lam * p_a <= 0),
+            (-C * p_b * nozzle_psi(p_a / p_b, kappa), True))
 
 
 def orifice_mass_flow_numeric(p_a, p_b, area, R=R_AIR, T=T_REF, kappa=KAPPA, r_lam=0.999):
