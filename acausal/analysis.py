@@ -104,17 +104,30 @@ def linearize(model, t=0.0, x=None, params=None, start=None, inputs=None, output
     return LinearSystem(A, B, C, D, list(model.state_names), list(model.input_names), outputs, x0)
 
 
-def eigenmodes(model, t=0.0, **kw):
-    """Eigenvalues of A as modes (one per complex pair), sorted by frequency."""
+def eigenmodes(model, t=0.0, among=None, **kw):
+    """Eigenvalues of A as modes (one per complex pair), sorted by frequency.
+
+    Each mode lists its dominant states: the eigenvector's components divided by each state's
+    ``nominal`` (declared with ``Variable(..., nominal=...)``: a pressure in Pa next to a position in m
+    would otherwise always dominate), as shares summing to one. ``among``: rank only these states (a
+    name prefix such as ``"body."`` or a list of names), e.g. to name a vehicle's body modes."""
     lin = linearize(model, t=t, **kw)
     vals, vecs = np.linalg.eig(lin.A)
+    scale = np.array([abs(getattr(model.flat.variables.get(n), "nominal", 1.0)) or 1.0 for n in lin.state_names])
+    if among is not None:
+        keep = ([n.startswith(among) for n in lin.state_names] if isinstance(among, str)
+                else [n in set(among) for n in lin.state_names])
+        if not any(keep):
+            raise ModelError(f"eigenmodes: no state matches among={among!r}; states are e.g. "
+                             f"{', '.join(lin.state_names[:5])}")
+        scale = np.where(keep, scale, np.inf)
     modes = []
     for k, lam in enumerate(vals):
         if lam.imag < -1e-12:
             continue
         w = abs(lam)
         zeta = -lam.real / w if w > 0 else 1.0
-        share = np.abs(vecs[:, k])
+        share = np.abs(vecs[:, k]) / scale
         share = share / share.sum() if share.sum() > 0 else share
         order = np.argsort(-share)
         modes.append(Mode(complex(lam), w / (2 * np.pi), float(zeta),
@@ -145,8 +158,8 @@ def steady_state(model, t=0.0, params=None, start=None, inputs=None, fixed=(), t
         x[free] = xf
         return model.jacobian(t, x, zc[0], p, u, dense=True)[:, free]
 
-    sol = least_squares(fun, x0[free], jac=jac, xtol=tol, ftol=tol, gtol=tol, method="lm"
-                        if len(free) <= model.n_states else "trf")
+    # Levenberg-Marquardt: as many residuals (all derivatives) as unknowns or more (fixed states)
+    sol = least_squares(fun, x0[free], jac=jac, xtol=tol, ftol=tol, gtol=tol, method="lm")
     x = x0.copy()
     x[free] = sol.x
     res = np.abs(fun(sol.x))

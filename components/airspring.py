@@ -58,7 +58,7 @@ class DahlFriction(Component):
     x_f = Parameter(1.0e-3, unit="m", doc="pre-sliding length (F_c / pre-sliding stiffness)")
     v_eps = Parameter(1.0e-6, unit="m/s", doc="velocity below which |v| is rounded")
     v = Variable(0.0, unit="m/s", doc="relative sliding velocity (set by the parent)")
-    F = Variable(0.0, unit="N", doc="friction force, acting against v (positive with v)")
+    F = Variable(0.0, unit="N", nominal=1e3, doc="friction force, acting against v (positive with v)")
 
     def equations(self):
         return [Eq(der(self.F), dahl_rate(self.F, self.v, self.F_c, self.x_f, self.v_eps))]
@@ -150,8 +150,8 @@ class EmergencySpring(_RelativeMotion, Component):
     F_eps = Parameter(1.0, unit="N", doc="small friction limit floor (avoids 0/0 at N = 0)")
     v_eps = Parameter(1.0e-6, unit="m/s", doc="velocity below which |v| is rounded")
     tau_free = Parameter(0.01, unit="s", doc="relaxation time of the lateral force out of contact")
-    Fsx = Variable(0.0, unit="N", doc="longitudinal slide-plate force (against vx)")
-    Fsy = Variable(0.0, unit="N", doc="lateral slide-plate force (against vy)")
+    Fsx = Variable(0.0, unit="N", nominal=1e3, doc="longitudinal slide-plate force (against vx)")
+    Fsy = Variable(0.0, unit="N", nominal=1e3, doc="lateral slide-plate force (against vy)")
     pen = Variable(0.0, unit="m", doc="penetration -gap - dz (contact while positive)")
 
     def equations(self):

@@ -116,7 +116,7 @@ class PartialGasVolume(Component):
     R = Parameter(R_AIR, unit="J/(kg.K)", doc="specific gas constant")
     T0 = Parameter(T_REF, unit="K", doc="gas temperature at the reference pressure p_ref")
     p_ref = Parameter(P_ATM, unit="Pa", doc="reference (levelled) pressure at which T = T0")
-    p = Variable(P_ATM, unit="Pa", doc="absolute gas pressure")
+    p = Variable(P_ATM, unit="Pa", nominal=1e5, doc="absolute gas pressure")
     V = Variable(0.05, unit="m3", doc="gas volume")
     m = Variable(0.05, unit="kg", doc="gas mass p V/(R T)")
     T = Variable(T_REF, unit="K", doc="gas temperature (isentropic from p/p_ref)")
