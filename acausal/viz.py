@@ -54,7 +54,9 @@ class Visual:
     the frame (plus offset) sits on a cylinder: ``"center"`` (default) or
     ``"base"`` (the bottom face; the cylinder grows along the frame's +z, as
     a spring standing on its seat).  ``opacity`` 0..1 (None: opaque) lets a
-    car body show what is under it.
+    car body show what is under it.  ``to_frame``: a cylinder from the frame's
+    point (plus offset) to that frame's origin, length and direction following
+    them (a spring or a rod between two bodies; ``size=(radius,)``).
     """
 
     kind: str
@@ -69,6 +71,7 @@ class Visual:
     name: str | None = None
     anchor: str = "center"
     opacity: float | None = None
+    to_frame: str | None = None
 
 
 class VizError(ValueError):
@@ -179,7 +182,13 @@ def _check_visual(v: Visual, i: int) -> None:
         raise VizError(f"item #{i} of visuals is a {type(v).__name__}, not a Visual")
     if v.kind not in _KINDS:
         raise VizError(f"{lab}: kind must be one of {_KINDS}, got {v.kind!r}")
-    need = {"box": 3, "cylinder": 2, "sphere": 1}.get(v.kind)
+    if v.to_frame is not None:
+        if v.kind != "cylinder":
+            raise VizError(f"{lab}: to_frame is only supported for cylinders")
+        if v.scale_signal is not None or v.anchor != "center":
+            raise VizError(f"{lab}: a cylinder with to_frame takes its length from the two frames; drop "
+                           f"scale_signal and anchor")
+    need = {"box": 3, "cylinder": 1 if v.to_frame is not None else 2, "sphere": 1}.get(v.kind)
     if need is not None:
         size = tuple(v.size) if v.size is not None else ()
         if len(size) != need:
@@ -279,6 +288,8 @@ def _track(res, v: Visual, i: int, n: int) -> _Track:
         if h is None:
             raise VizError(f"{lab}: scale_signal {v.scale_signal!r} is not a variable of the result")
         height = np.maximum(np.nan_to_num(h, nan=1e-6), 1e-6)
+    if v.to_frame is not None:
+        pos, wxyz, height = _span(res, v, lab, pos, n)
     if v.anchor == "base":
         # the centre sits half a height along the frame's z above the anchor point
         half = 0.5 * (height if height is not None else np.full(n, float(v.size[1])))
@@ -289,6 +300,25 @@ def _track(res, v: Visual, i: int, n: int) -> _Track:
         else:
             pos = pos + _quat_rotate(q, up)
     return _Track(pos, wxyz, rgb, height)
+
+
+def _span(res, v: Visual, lab: str, start: np.ndarray, n: int):
+    """Centre, orientation (local z along the span) and length of a cylinder from ``start`` to the
+    origin of ``v.to_frame``."""
+    comps = [_lookup(res, f"{v.to_frame}.r[{j}]", n) for j in range(3)]
+    if any(c is None for c in comps):
+        raise VizError(f"{lab}: the result has no variable {v.to_frame}.r[0..2] for to_frame {v.to_frame!r}")
+    start = np.broadcast_to(start, (n, 3))
+    d = np.stack(comps, axis=1) - start
+    length = np.linalg.norm(d, axis=1)
+    u = d / np.where(length > 1e-12, length, 1.0)[:, None]
+    u[length <= 1e-12] = (0.0, 0.0, 1.0)
+    # the rotation taking +z to u: the half-way quaternion (1 + u_z, -u_y, u_x, 0), normalised
+    q = np.stack([1.0 + u[:, 2], -u[:, 1], u[:, 0], np.zeros(n)], axis=1)
+    flip = q[:, 0] < 1e-9                      # u = -z: a half turn about x
+    q[flip] = (0.0, 1.0, 0.0, 0.0)
+    q /= np.linalg.norm(q, axis=1, keepdims=True)
+    return start + 0.5 * d, q, np.maximum(length, 1e-6)
 
 
 def _tracks(res, visuals: Sequence[Visual]) -> list[_Track]:
@@ -343,8 +373,8 @@ class Scene:
             if v.kind == "box":
                 h = sc.add_box(node, color=color, dimensions=tuple(float(s) for s in v.size), opacity=opacity)
             elif v.kind == "cylinder":
-                h = sc.add_cylinder(node, radius=float(v.size[0]), height=float(v.size[1]), color=color,
-                                    opacity=opacity)
+                height = float(v.size[1]) if len(v.size) > 1 else 1.0      # to_frame: set per frame
+                h = sc.add_cylinder(node, radius=float(v.size[0]), height=height, color=color, opacity=opacity)
             elif v.kind == "sphere":
                 h = sc.add_icosphere(node, radius=float(v.size[0]), color=color, opacity=opacity)
             else:

@@ -499,13 +499,23 @@ class _TwoFrames(_Mech3D):
 
 class PointSpringDamper(_TwoFrames):
     """Linear spring and damper in parallel between the origins of frames a and b, along the line joining
-    them: tension f = c (L - L0) + d dL/dt pulls the points together. Needs L > 0."""
+    them: tension f = c (L - L0) + d dL/dt pulls the points together. Needs L > 0. Drawn as a rod of
+    ``radius`` between the two points."""
 
     c = Parameter(1.0, unit="N/m", doc="stiffness")
     d = Parameter(0.0, unit="N.s/m", doc="damping coefficient")
     L0 = Parameter(0.0, unit="m", doc="unstretched length")
     L = Variable(1.0, unit="m", doc="distance between the frame origins")
     f = Variable(0.0, unit="N", doc="tension (positive pulls the frames together)")
+
+    def __init__(self, name=None, radius=0.02, color=(0.75, 0.55, 0.15), **modifiers):
+        super().__init__(name, **modifiers)
+        self.draw_radius, self.draw_color = float(radius), tuple(color)
+
+    def visuals(self):
+        from acausal.viz import Visual
+        return [Visual(kind="cylinder", frame=f"{self.path}.a", to_frame=f"{self.path}.b", size=(self.draw_radius,),
+                       color=self.draw_color, name=self.path)]
 
     def frame_equations(self):
         delta = self.b.r - self.a.r

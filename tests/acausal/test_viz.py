@@ -173,6 +173,29 @@ def test_scene_from_a_compiled_model(server):
     np.testing.assert_allclose(scene.handles[1].position, [0.5, 0.0, -0.5], atol=1e-12)
 
 
+def test_cylinder_between_two_frames_follows_them(server):
+    # a point spring from a fixed anchor to the moving box: centre at the midpoint, length the distance,
+    # local z along the line
+    res = moving_box_result()
+    n = res.t.size
+    res._d.update({"anchor.r[0]": np.full(n, 0.5), "anchor.r[1]": np.full(n, 1.0), "anchor.r[2]": np.full(n, 0.15),
+                   "above.r[0]": np.zeros(n), "above.r[1]": np.zeros(n), "above.r[2]": np.full(n, 1.15)})
+    scene = viz.build_scene(server, [Visual("cylinder", "anchor", size=(0.02,), to_frame="body"),
+                                     Visual("cylinder", "above", size=(0.02,), to_frame="body")])
+    for k in (0, 100, 200):       # at k = 0 the second one points straight down (the -z special case)
+        scene.update(res, k)
+        b = np.array([res["body.r[0]"][k], 0.0, 0.15])
+        for h, a in zip(scene.handles, (np.array([0.5, 1.0, 0.15]), np.array([0.0, 0.0, 1.15]))):
+            np.testing.assert_allclose(h.position, (a + b) / 2, atol=1e-12)
+            np.testing.assert_allclose(h.height, np.linalg.norm(b - a), rtol=1e-12)
+            axis = viz._quat_rotate(np.array([h.wxyz]), np.array([0.0, 0.0, 1.0]))[0]
+            np.testing.assert_allclose(axis, (b - a) / np.linalg.norm(b - a), atol=1e-12)
+    with pytest.raises(VizError, match="to_frame 'nobody'"):
+        viz.record(res, [Visual("cylinder", "anchor", size=(0.02,), to_frame="nobody")])
+    with pytest.raises(VizError, match="drop scale_signal"):
+        viz.build_scene(server, [Visual("cylinder", "anchor", size=(0.02,), to_frame="body", scale_signal="spring.h")])
+
+
 def test_camera_is_checked():
     with pytest.raises(VizError, match="camera must be"):
         viz.record(moving_box_result(), box_visuals(), camera=((0, 0, 1), (0, 0)))
