@@ -203,7 +203,32 @@ def cache_dir() -> Path:
     return path
 
 
+def _structure(expr, memo) -> str:
+    """A canonical text of an expression tree for the cache key: node types, symbol names, exact numbers.
+    (sympy's args are in canonical order; ``srepr`` would re-sort every sum and cost most of a cached
+    compile.)"""
+    out = memo.get(expr)
+    if out is None:
+        if expr.is_Symbol:
+            out = f"${expr.name}"
+        elif expr.is_Float:
+            out = f"F{expr._mpf_!r}"
+        elif expr.is_Rational:
+            out = f"Q{expr.p}/{expr.q}"
+        elif not expr.args:
+            out = type(expr).__name__
+        else:
+            out = f"{type(expr).__name__}({','.join(_structure(a, memo) for a in expr.args)})"
+        memo[expr] = out
+    return out
+
+
 def flat_hash(flat, options) -> str:
+    memo: dict = {}
+
+    def text(e):
+        return _structure(sp.sympify(e), memo)
+
     h = hashlib.sha256()
     h.update(f"acausal-codegen-{GENERATOR_VERSION}\n".encode())
     h.update(repr(sorted(options.items())).encode())
@@ -214,12 +239,11 @@ def flat_hash(flat, options) -> str:
     for n in flat.inputs:
         h.update(f"u {n}\n".encode())
     for e in flat.equations:
-        h.update(f"e {sp.srepr(e.expr)}\n".encode())
+        h.update(f"e {text(e.expr)}\n".encode())
     for w in flat.whens:
-        h.update(f"w {sp.srepr(w.condition)} {w.direction} {[(sp.srepr(a), sp.srepr(b)) for a, b in w.reinit]}\n"
-                 .encode())
+        h.update(f"w {text(w.condition)} {w.direction} {[(text(a), text(b)) for a, b in w.reinit]}\n".encode())
     for s, e in flat.bindings.items():
-        h.update(f"b {s} {sp.srepr(e)}\n".encode())
+        h.update(f"b {s} {text(e)}\n".encode())
     return h.hexdigest()[:32]
 
 

@@ -38,8 +38,11 @@ def test_second_compile_and_second_process_use_the_disk_cache(tmp_path):
         cm = CartesianPendulum().compile()
         print(cm.from_cache, model.COMPILE_COUNT)
     """ % os.getcwd())
-    first = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True, check=True)
-    second = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True, check=True)
+    # different string-hash seeds: the key must not depend on set or dict iteration order
+    first = subprocess.run([sys.executable, "-c", script], env=dict(env, PYTHONHASHSEED="1"), capture_output=True,
+                           text=True, check=True)
+    second = subprocess.run([sys.executable, "-c", script], env=dict(env, PYTHONHASHSEED="2"), capture_output=True,
+                            text=True, check=True)
     assert first.stdout.split() == ["False", "1"]
     assert second.stdout.split() == ["True", "0"]       # nothing compiled in the second process
     # a structural change is a different model
@@ -47,6 +50,24 @@ def test_second_compile_and_second_process_use_the_disk_cache(tmp_path):
     a = SeriesSprings().compile()
     b = SeriesSprings(**{"s1.c3": 1e6}).compile()       # c3 = 0 vs c3 != 0 is only a value
     assert a.key == b.key
+
+
+def test_cache_key_sees_every_bit_of_a_literal():
+    from acausal import codegen
+
+    class Leak(Component):
+        x = Variable(1.0, unit="1", doc="state")
+        k = 0.5
+
+        def equations(self):
+            return [sp.Eq(der(self.x), -sp.Float(self.k) * self.x)]
+
+    class LeakNext(Leak):
+        k = float(np.nextafter(0.5, 1.0))      # the next double after 0.5
+
+    from acausal.flatten import flatten
+    keys = {codegen.flat_hash(flatten(cls(name="leak")), {}) for cls in (Leak, LeakNext)}
+    assert len(keys) == 2
 
 
 def test_vector_declarations_and_modifiers():
