@@ -131,8 +131,12 @@ class SymengineCodePrinter:
         return name, _ATOM
 
     def _number(self, value):
+        if value != value:
+            return "math.nan", _ATOM
+        if value in (float("inf"), float("-inf")):
+            return ("math.inf" if value > 0 else "(-math.inf)"), _ATOM
         s = repr(value)
-        return (f"({s})", _ATOM) if value < 0 or s in ("inf", "nan") else (s, _ATOM)
+        return (f"({s})", _ATOM) if value < 0 else (s, _ATOM)
 
     def _print_Integer(self, e):
         v = int(e)
@@ -147,6 +151,15 @@ class SymengineCodePrinter:
 
     def _print_RealDouble(self, e):
         return self._number(float(e))
+
+    def _print_Infinity(self, e):
+        return "math.inf", _ATOM
+
+    def _print_NegativeInfinity(self, e):
+        return "(-math.inf)", _ATOM
+
+    def _print_NaN(self, e):
+        return "math.nan", _ATOM
 
     def _print_Pi(self, e):
         return "math.pi", _ATOM

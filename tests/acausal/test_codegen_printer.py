@@ -51,6 +51,15 @@ def test_printed_source_evaluates_like_sympy(k):
         assert got == pytest.approx(want, rel=1e-12, abs=1e-12), (source, va, vb, vc)
 
 
+def test_infinities_and_nan_print_as_python():
+    import symengine as se
+    printer = SymengineCodePrinter({"_a0": "v0"}, fallback=str)
+    v = se.Symbol("_a0")
+    for expr, want in ((se.Max(v, -se.oo), 2.0), (se.Min(v, se.oo), 2.0), (se.RealDouble(float("inf")) + v, math.inf)):
+        assert _evaluate(printer.doprint(expr), {"v0": 2.0}) == want
+    assert math.isnan(_evaluate(printer.doprint(se.nan + v), {"v0": 2.0}))
+
+
 def test_conversion_shares_repeated_subtrees():
     big = sp.sin(a * b + c) ** 2 + sp.cos(a * b + c)
     to_se = SympyToSymengine({})
