@@ -137,7 +137,7 @@ class SecondaryRig(Component):
 
 
 #: initial view of the recordings: bogie 1 and its two air springs, from the front left
-CAMERA = ((10.5, 5.0, 1.5), (6.0, 0.0, 0.8))
+CAMERA = ((9.8, 3.6, 1.25), (6.3, 0.0, 0.8))
 
 
 # ---------------------------------------------------------------------------------------------------
