@@ -27,7 +27,7 @@ from sympy.printing.pycode import PythonCodePrinter
 from .declare import time
 from .sebridge import SymengineCodePrinter, SympyToSymengine
 
-GENERATOR_VERSION = "5"
+GENERATOR_VERSION = "6"
 
 
 class _Printer(PythonCodePrinter):
@@ -75,30 +75,35 @@ class _Printer(PythonCodePrinter):
         return f"({self.parenthesize(base, 100)}**{self.parenthesize(exp, 100)})"
 
 
-# Scalar functions with a restricted domain, as the generated code calls them: nan outside the domain
-# (like numpy's, which a hoisted sub-expression of an inactive Piecewise branch relies on) at the cost
-# of a Python call instead of a numpy ufunc call (8x less for a power of a float).
+# Scalar functions with a restricted domain, as the generated code calls them. They return numpy float64,
+# so every value in the generated code follows numpy's rules: nan outside a domain, inf from a division by
+# zero (common-subexpression elimination may hoist a sub-expression of an inactive Piecewise branch, which
+# must then not raise), at a Python call's cost instead of a numpy ufunc's (np.power on a scalar: 5x more).
+# numba compiles them with error_model="numpy" for the same rules.
 HELPER_SOURCE = """
+_f64 = np.float64
+
+
 def _sqrt(v):
-    return math.sqrt(v) if v >= 0.0 else math.nan
+    return _f64(math.sqrt(v)) if v >= 0.0 else _f64(math.nan)
 
 
 def _pow(v, e):
-    return v ** e if v >= 0.0 else math.nan
+    return _f64(v) ** e
 
 
 def _log(v):
     if v > 0.0:
-        return math.log(v)
-    return -math.inf if v == 0.0 else math.nan
+        return _f64(math.log(v))
+    return _f64(-math.inf) if v == 0.0 else _f64(math.nan)
 
 
 def _sign(v):
     if v > 0.0:
-        return 1.0
+        return _f64(1.0)
     if v < 0.0:
-        return -1.0
-    return 0.0 if v == 0.0 else v
+        return _f64(-1.0)
+    return _f64(0.0) if v == 0.0 else _f64(v)
 """
 HELPERS = ("_sqrt", "_pow", "_log", "_sign")
 
@@ -326,12 +331,12 @@ def load_functions(key: str, source: str, backend: str, jit: str = "auto"):
         sys.modules[modname] = mod
         spec.loader.exec_module(mod)
         for n in HELPERS:       # the functions resolve them from the module when they compile
-            setattr(mod, n, numba.njit(cache=True, fastmath=False)(getattr(mod, n)))
+            setattr(mod, n, numba.njit(cache=True, fastmath=False, error_model="numpy")(getattr(mod, n)))
         fns = load_functions(key, source, "python")
         sizes = _function_sizes(source)
         for n in FUNCTIONS:
             if jit == "all" or n in NUMBA_HOT or (n in NUMBA_IF_SMALL
                                                    and sizes.get(n, 0) <= NUMBA_MAX_JACOBIAN_SOURCE):
-                fns[n] = numba.njit(cache=True, fastmath=False)(getattr(mod, n))
+                fns[n] = numba.njit(cache=True, fastmath=False, error_model="numpy")(getattr(mod, n))
         return fns
     raise ValueError(f"unknown backend {backend!r}; choose 'python' or 'numba'")

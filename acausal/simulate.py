@@ -107,7 +107,7 @@ def simulate(model, t_end, *, t0=0.0, params=None, start=None, inputs=None, meth
                 hit = _first_event(model, state, zc_old, zc_new, wc_old, wc_new, p, n_params)
                 if hit is not None:
                     dense = solver.dense_output()
-                    t_ev, x_ev, kind, k = _locate(state, dense, t_prev, t_new, hit, zc_old, wc_old)
+                    t_ev, x_ev, kind, k = _locate(state, dense, t_prev, t_new, hit, zc_old, wc_old, p, n_params)
                 else:
                     t_ev = None
                 t_stop = t_new if t_ev is None else t_ev
@@ -129,10 +129,15 @@ def simulate(model, t_end, *, t0=0.0, params=None, start=None, inputs=None, meth
                 out_p.append(p.copy())
                 x = x_ev.copy()
                 origin = _apply_event(model, state, ins, p, n_params, kind, k, t_ev, x)
+                events.append((t_ev, origin))
+                if kind == "mode":     # the other relations of this step already past their crossing at t_ev
+                    zc_ev = state.crossings(t_ev, x)
+                    for kind2, k2 in hit:
+                        if kind2 == "mode" and k2 != k and (zc_ev[k2] > 0) != (p[n_params + k2] > 0.5):
+                            events.append((t_ev, _apply_event(model, state, ins, p, n_params, "mode", k2, t_ev, x)))
                 out_t.append(t_ev)
                 out_x.append(x.copy())
                 out_p.append(p.copy())
-                events.append((t_ev, origin))
                 _check_chattering(events, window, max_events)
                 t = t_ev
                 restarted = True
@@ -277,17 +282,22 @@ def _first_event(model, state, zc_old, zc_new, wc_old, wc_new, p, n_params):
     return hits or None
 
 
-def _locate(state, dense, ta, tb, hits, zc_old, wc_old):
+def _locate(state, dense, ta, tb, hits, zc_old, wc_old, p, n_params):
     """Earliest crossing among hits, found by bisection; returns the time just past the crossing."""
     best = None
     for kind, k in hits:
         def value(tt, kind=kind, k=k):
             xx = dense(tt)
             return (state.crossings(tt, xx) if kind == "mode" else state.when_values(tt, xx))[k]
-        va = zc_old[k] if kind == "mode" else wc_old[k]
         lo, hi = ta, tb
-        sa = va > 0
-        for _ in range(100):
+        if kind == "mode":
+            # the side the mode stands for; a relation already past it at ta crossed at ta
+            sa = p[n_params + k] > 0.5
+            if (zc_old[k] > 0) != sa:
+                lo = hi = ta
+        else:
+            sa = wc_old[k] > 0
+        for _ in range(100 if hi > lo else 0):
             mid = 0.5 * (lo + hi)
             if (value(mid) > 0) == sa:
                 lo = mid
@@ -305,13 +315,20 @@ def _check_chattering(events, window, max_events):
     if len(events) > max_events:
         raise SimulationError(f"more than {max_events} events; the last at t={events[-1][0]:.6g} s from "
                               f"{events[-1][1]}")
+    # chattering: the SAME relation switching n times within the window (many different relations may
+    # switch at one instant: the symmetric parts of a vehicle cross together)
     n = 20
-    if len(events) >= n and events[-1][0] - events[-n][0] <= window:
-        origins = sorted({o for _, o in events[-n:]})
+    t_last, origin = events[-1]
+    count, k = 0, len(events) - 1
+    while k >= 0 and t_last - events[k][0] <= window:
+        count += events[k][1] == origin
+        k -= 1
+    if count >= n:
+        first = next(t for t, o in events[k + 1:] if o == origin)
         raise SimulationError(
-            f"chattering: {n} events within {events[-1][0] - events[-n][0]:.3g} s around t="
-            f"{events[-1][0]:.6g} s, from: {'; '.join(origins)}. The relation switches back and forth at "
-            f"the same point; regularise it (acausal.regularize) or add hysteresis or a dead band")
+            f"chattering: {count} events within {t_last - first:.3g} s around t={t_last:.6g} s, from: {origin}. "
+            f"The relation switches back and forth at the same point; regularise it (acausal.regularize) or add "
+            f"hysteresis or a dead band")
 
 
 def _worst(model, x):

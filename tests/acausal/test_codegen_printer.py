@@ -69,13 +69,38 @@ def test_conversion_shares_repeated_subtrees():
     assert len(to_se.memo) <= n + 3       # only the new product and its constant were converted
 
 
-def test_helpers_give_nan_outside_their_domain_like_numpy():
+def test_helpers_follow_numpy_outside_their_domain():
     with np.errstate(all="ignore"):
         for v in (-2.0, -0.0, 0.0, 3.5, math.inf, math.nan):
-            for name, ref in (("_sqrt", np.sqrt), ("_log", np.log), ("_sign", np.sign),
-                              ("_pow", lambda x: np.power(x, 0.3))):
-                got = _MODULE[name](v, 0.3) if name == "_pow" else _MODULE[name](v)
-                np.testing.assert_equal(got, float(ref(v)), err_msg=f"{name}({v})")
+            for name, ref in (("_sqrt", np.sqrt), ("_log", np.log), ("_sign", np.sign)):
+                np.testing.assert_equal(_MODULE[name](v), float(ref(v)), err_msg=f"{name}({v})")
+            for e in (0.3, -1.5, -0.5, 0.0, 2.5):
+                np.testing.assert_equal(_MODULE["_pow"](v, e), float(np.power(v, e)), err_msg=f"_pow({v}, {e})")
+            # a division by a helper's zero gives inf (numpy's rule), never ZeroDivisionError
+            if v == 0.0:
+                assert 1.0 / _MODULE["_sqrt"](v) == math.copysign(math.inf, v)
+
+
+@pytest.mark.parametrize("backend", ["python", "numba"])
+def test_hoisted_inactive_branch_does_not_raise(backend):
+    # 1/sqrt(x) lives in the x > 0 branches of two equations, so CSE hoists it out of the conditional and it
+    # is evaluated at x = 0 too; the inactive value must be discarded, not raise
+    pytest.importorskip(backend) if backend == "numba" else None
+    from acausal import Component, Eq, Variable, der
+
+    class Hoisted(Component):
+        x = Variable(0.0, unit="1", doc="state, from 0")
+        a = Variable(0.0, unit="1", doc="first branch user")
+        b = Variable(0.0, unit="1", doc="second branch user")
+
+        def equations(self):
+            on = self.x > 0
+            return [Eq(der(self.x), 1.0), Eq(self.a, sp.Piecewise((1 / sp.sqrt(self.x), on), (0, True))),
+                    Eq(self.b, sp.Piecewise((3 / sp.sqrt(self.x) + self.x, on), (0, True)))]
+
+    with np.errstate(all="ignore"):
+        res = Hoisted(name="hoisted").compile(backend=backend).simulate(1.0, rtol=1e-10, atol=1e-12)
+    assert res["a"][0] == 0.0 and res["a"][-1] == pytest.approx(1.0, rel=1e-8)
 
 
 def test_unknown_symbol_is_named():

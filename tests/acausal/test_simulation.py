@@ -127,18 +127,19 @@ def test_stiff_contact_event_times_match_analytic(method):
 
 @pytest.mark.parametrize("method", ["BDF", "CVODE"])
 def test_simultaneous_crossings_all_switch(method):
-    # two identical balls cross their contact relations at the same instant: every relation that
-    # crossed must switch (a driver that switches only the first leaves the other ball in free fall)
-    class TwoBalls(Component):
-        one = BouncingBall()
-        two = BouncingBall()
-
-    res = TwoBalls().compile().simulate(1.4, rtol=1e-10, atol=1e-12, max_step=1e-3, method=method)
-    np.testing.assert_allclose(res["two.ball.s"], res["one.ball.s"], atol=1e-9)
+    # 21 identical balls cross their contact relations at the same instant: every relation that crossed
+    # must switch (a driver that switches only the first leaves the others in free fall), and 21 different
+    # relations switching together is not chattering (one relation switching 20 times is)
+    balls = Component(name="balls21")
+    for k in range(21):
+        balls.add(f"b{k}", BouncingBall())
+    res = balls.compile().simulate(1.4, rtol=1e-10, atol=1e-12, max_step=1e-3, method=method)
+    for k in (1, 20):
+        np.testing.assert_allclose(res[f"b{k}.ball.s"], res["b0.ball.s"], atol=1e-9)
     v_impact = np.sqrt(2 * 9.81 * 1.0)
-    assert res["one.ball.s"].min() > -1.05 * v_impact / np.sqrt(1e6)   # the contact caught both (v / w deep)
-    first = sorted(t for t, _ in res.events)[:2]
-    assert first[1] - first[0] < 1e-8                 # both located at the same instant (to the event tolerance)
+    assert res["b0.ball.s"].min() > -1.05 * v_impact / np.sqrt(1e6)   # the contact caught them (v / w deep)
+    first = sorted(t for t, _ in res.events)[:21]
+    assert first[-1] - first[0] < 1e-8                # all located at the same instant (to the event tolerance)
 
 
 def test_when_reinit_bouncing_ball_with_restitution():
