@@ -354,9 +354,16 @@ _MARKER_CLASSES: dict = {}
 
 
 def _marker_class(cls, names):
+    """The subclass of ``cls`` with Frame connectors ``names`` and their offset parameters (cached)."""
     key = (cls, names)
     sub = _MARKER_CLASSES.get(key)
     if sub is None:
+        for n in names:     # checked against the class the markers are added to
+            if not (isinstance(n, str) and n.isidentifier()) or n.startswith("_") or hasattr(cls, n) \
+                    or n in cls._declarations or hasattr(cls, f"{n}_offset"):
+                raise ModelError(f"{cls.__name__} marker name {n!r} is not a free identifier (it names a "
+                                 f"declaration, part, method or attribute of {cls.__name__}, or starts with '_'); "
+                                 f"choose another name")
         ns = {"__module__": cls.__module__, "__doc__": cls.__doc__, "_marker_names": names}
         for n in names:
             ns[n] = Frame()
@@ -455,9 +462,7 @@ class RigidBody(_Mech3D):
 def _marker_modifiers(cls, markers):
     """Validate ``markers={name: offset}`` of a body-like component; the offset modifiers."""
     markers = dict(markers or {})
-    for n, off in markers.items():
-        if not n.isidentifier() or n == "frame" or n in cls._declarations:
-            raise ModelError(f"{cls.__name__} marker name '{n}' is not a free identifier")
+    for n, off in markers.items():      # the names were checked when the marker class was made
         if len(tuple(off)) != 3:
             raise ModelError(f"{cls.__name__} marker '{n}': offset needs three coordinates, got {off!r}")
     return {f"{n}_offset": list(off) for n, off in markers.items()}

@@ -7,8 +7,8 @@
                                         car body on four air springs on two driven bogie frames
 
 Rig subcommands live in the ``RIG_COMMANDS`` registry: another module adds one with
-``register_rig("secondary", add_arguments, run, help="...")`` (or by adding to the dict) before
-``main`` builds the parser, e.g. ``metro rig secondary``.
+``register_rig("curving", add_arguments, run, help="...")`` before ``main`` builds the parser, giving
+``metro rig curving`` (a name already taken is refused).
 """
 
 from __future__ import annotations
@@ -32,6 +32,8 @@ RIG_COMMANDS: dict[str, RigCommand] = {}
 
 
 def register_rig(name: str, add_arguments, run, help: str = ""):  # noqa: A002
+    if name in RIG_COMMANDS:
+        raise ValueError(f"metro rig '{name}' is already registered ({RIG_COMMANDS[name].help}); choose another name")
     RIG_COMMANDS[name] = RigCommand(add_arguments, run, help)
 
 
@@ -209,6 +211,9 @@ def main(argv=None) -> int:
         return int(args._run(args) or 0)
     except (ModelError, VizError) as exc:     # a model, simulation or drawing problem: say it, no traceback
         print(f"metro rig {args.rig}: {type(exc).__name__}: {exc}", file=sys.stderr)
+        return 2
+    except ImportError as exc:                # an optional extra (viser, numba, scikit-sundae) is missing
+        print(f"metro rig {args.rig}: {exc}", file=sys.stderr)
         return 2
 
 

@@ -164,6 +164,8 @@ def rig_params(data: MetroAirSpringData = METRO_AIRSPRING, rig: SecondaryRigData
     ``bogie_roll[0]`` and on bogie 2 times ``bogie_roll[1]`` (default: bogie 1 only, a track twist).
     ``amp_z``/``freq_z``: vertical sine of both bogies. ``y_cg``: lateral offset of the car body's centre
     of gravity (m, + left), moving the load to one side."""
+    if not T_roll > 0.0:
+        raise ModelError(f"secondary rig: T_roll={T_roll!r} is the duration of the roll ramp; give a time > 0 s")
     if not fill >= 0.0:
         raise ModelError(f"secondary rig: fill={fill!r} is the start gauge pressure as a fraction of the levelled "
                          f"one; give a number >= 0 (0: springs at atmospheric pressure, 1: levelled)")
@@ -182,6 +184,9 @@ def rig_params(data: MetroAirSpringData = METRO_AIRSPRING, rig: SecondaryRigData
                        f"{lv}.Cd": data.lv_Cd})
         start.update({f"{n}.bellows.p": p_start, f"{n}.reservoir.p": p_start})
     for k, (b, sign) in enumerate(BOGIES.items()):
+        for s, side in SIDES.items():         # the spring seats, from the same geometry as the body's markers
+            params.update({f"bogie{b}.{s}_offset[0]": 0.0, f"bogie{b}.{s}_offset[1]": side * rig.b_spring,
+                           f"bogie{b}.{s}_offset[2]": 0.0})
         params.update({f"bogie{b}.x0": sign * rig.x_bogie, f"bogie{b}.z0": rig.z_seat,
                        f"bogie{b}.roll": roll * bogie_roll[k], f"bogie{b}.t_roll": t_roll,
                        f"bogie{b}.T_roll": T_roll, f"bogie{b}.amp_z": amp_z, f"bogie{b}.freq_z": freq_z})

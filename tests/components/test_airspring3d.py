@@ -248,3 +248,11 @@ def test_undriven_frame_is_a_clear_error(pair):
     assert "'s1.top'" in msg
     assert ("'s2.base'" in msg) == pair
     assert "'s1.base'" not in msg and "'s2.top'" not in msg
+
+
+@pytest.mark.parametrize("owner, name", [("PrescribedMotion", "motion"), ("PrescribedMotion", "u_r"),
+                                         ("RigidBody", "frame"), ("RigidBody", "path"), ("RigidBody", "inertia")])
+def test_marker_names_that_shadow_members_are_refused(owner, name):
+    import components.mechanics3d as m3d
+    with pytest.raises(ModelError, match=f"marker name '{name}' is not a free identifier"):
+        getattr(m3d, owner)(markers={name: (0.0, 1.0, 0.0)})

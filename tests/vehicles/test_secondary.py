@@ -118,3 +118,29 @@ def test_cli_reports_bad_input_without_traceback(tmp_path, capsys):
     code = main(["rig", "secondary", "--out", str(tmp_path), "--t-end", "1", "--fill", "-0.5"])
     err = capsys.readouterr().err
     assert code == 2 and "fill=-0.5" in err and ">= 0" in err and "Traceback" not in err
+
+
+def test_other_rig_geometry_reaches_both_seats_and_plates():
+    # a wider spring base: the bogie seats and the car-body plates must move apart together, so the
+    # levelled car starts without lateral spring deflection
+    from dataclasses import replace
+    wide = replace(secondary.RIG_DATA, b_spring=1.2)
+    res = run_secondary(t_end=0.2, rig=wide, interval=0.1)
+    for n in SPRINGS:
+        assert abs(res[f"{n}.dy"][0]) < 1e-12 and abs(res[f"{n}.fy"][-1]) < 1.0, n
+        side = 1.0 if n.endswith("l") else -1.0
+        assert res[f"{n}.base.r[1]"][0] == pytest.approx(side * 1.2)
+
+
+def test_bad_rig_inputs_are_named(monkeypatch, tmp_path, capsys):
+    with pytest.raises(secondary.ModelError, match="T_roll=0"):
+        secondary.rig_params(T_roll=0)
+    from acausal import viz
+    from vehicles.cli import main
+
+    def no_viser():
+        raise ImportError("acausal.viz needs the 'viser' package: pip install acausal[viz]")
+    monkeypatch.setattr(viz, "_import_viser", no_viser)
+    code = main(["rig", "secondary", "--out", str(tmp_path), "--t-end", "0.2", "--html", str(tmp_path / "x.html")])
+    err = capsys.readouterr().err
+    assert code == 2 and "pip install acausal[viz]" in err and "Traceback" not in err
