@@ -5,8 +5,8 @@ result is printed as scalar Python for ``codegen``. Going through sympy's own co
 costs most of code generation on large models (each converts node by node with no memory of shared
 sub-trees, and sympy's printer re-sorts every sum). Here a conversion remembers every node it has seen
 (models share sub-trees between the right-hand side, the residuals and the observed variables), and the
-printer walks symengine's tree directly. Anything outside the handled node types falls back to the
-general (slow) path, so coverage is never lost.
+printer walks symengine's tree directly. Node types outside the handled ones fall back to the general
+(slow) path: symengine's own conversion, and sympy's code printer, which is what printed everything before.
 """
 
 from __future__ import annotations

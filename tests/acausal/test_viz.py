@@ -188,7 +188,8 @@ def test_cylinder_between_two_frames_follows_them(server):
         for h, a in zip(scene.handles, (np.array([0.5, 1.0, 0.15]), np.array([0.0, 0.0, 1.15]))):
             np.testing.assert_allclose(h.position, (a + b) / 2, atol=1e-12)
             np.testing.assert_allclose(h.height, np.linalg.norm(b - a), rtol=1e-12)
-            axis = viz._quat_rotate(np.array([h.wxyz]), np.array([0.0, 0.0, 1.0]))[0]
+            w, x, y, z = h.wxyz          # third column of the rotation matrix: where local z points
+            axis = [2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)]
             np.testing.assert_allclose(axis, (b - a) / np.linalg.norm(b - a), atol=1e-12)
     with pytest.raises(VizError, match="to_frame 'nobody'"):
         viz.record(res, [Visual("cylinder", "anchor", size=(0.02,), to_frame="nobody")])
