@@ -359,7 +359,13 @@ def _linear_solution(expr, v):
         else:
             rest.append(term)
     if simple and coef:
-        return -sp.Add(*rest) / sp.Add(*coef)
+        # -rest/coef built without distributing the sign over the sum (sympy's evaluated negation rebuilds
+        # every term: a third of the block solution's time on large models)
+        parts = [sp.S.NegativeOne, sp.Add(*rest)]
+        den = sp.Add(*coef)
+        if den != 1:
+            parts.append(sp.Pow(den, -1))
+        return sp.Mul(*parts, evaluate=False) if rest else sp.S.Zero
     coef = sp.diff(expr, v)
     if coef == 0 or coef.has(v):
         return None
