@@ -226,30 +226,13 @@ def _track(res, v: Visual, i: int, n: int) -> _Track:
     frame = v.frame or ""
     offset = np.asarray(v.offset, dtype=float)
 
-    # Position of the frame.
-    r = None
-    if frame:
-        comps = [_lookup(res, f"{frame}.r[{j}]", n) for j in range(3)]
-        present = [c is not None for c in comps]
-        if all(present):
-            r = np.stack(comps, axis=1)
-        elif any(present):
-            missing = [f"{frame}.r[{j}]" for j in range(3) if comps[j] is None]
-            raise VizError(f"{lab}: the result lacks {', '.join(missing)}")
-
-    # Orientation of the frame.
-    q = None
-    if frame:
-        comps = [_lookup(res, f"{frame}.q[{j}]", n) for j in range(4)]
-        present = [c is not None for c in comps]
-        if all(present):
-            q = np.stack(comps, axis=1)
-            norm = np.linalg.norm(q, axis=1, keepdims=True)
-            bad = ~(norm[:, 0] > 1e-12)
-            q = np.where(bad[:, None], np.array([1.0, 0, 0, 0]), q / np.where(bad, 1.0, norm[:, 0])[:, None])
-        elif any(present):
-            missing = [f"{frame}.q[{j}]" for j in range(4) if comps[j] is None]
-            raise VizError(f"{lab}: the result lacks {', '.join(missing)}")
+    # Position and orientation of the frame.
+    r = _frame_vector(res, frame, "r", 3, n, lab) if frame else None
+    q = _frame_vector(res, frame, "q", 4, n, lab) if frame else None
+    if q is not None:
+        norm = np.linalg.norm(q, axis=1, keepdims=True)
+        bad = ~(norm[:, 0] > 1e-12)
+        q = np.where(bad[:, None], np.array([1.0, 0, 0, 0]), q / np.where(bad, 1.0, norm[:, 0])[:, None])
 
     if frame and r is None and q is None and not np.any(offset):
         raise VizError(
@@ -302,14 +285,25 @@ def _track(res, v: Visual, i: int, n: int) -> _Track:
     return _Track(pos, wxyz, rgb, height)
 
 
+def _frame_vector(res, frame: str, key: str, size: int, n: int, lab: str):
+    """``<frame>.<key>[0..size-1]`` as an (n, size) array; None when the result has none of them."""
+    comps = [_lookup(res, f"{frame}.{key}[{j}]", n) for j in range(size)]
+    missing = [f"{frame}.{key}[{j}]" for j in range(size) if comps[j] is None]
+    if not missing:
+        return np.stack(comps, axis=1)
+    if len(missing) < size:
+        raise VizError(f"{lab}: the result lacks {', '.join(missing)}")
+    return None
+
+
 def _span(res, v: Visual, lab: str, start: np.ndarray, n: int):
     """Centre, orientation (local z along the span) and length of a cylinder from ``start`` to the
     origin of ``v.to_frame``."""
-    comps = [_lookup(res, f"{v.to_frame}.r[{j}]", n) for j in range(3)]
-    if any(c is None for c in comps):
+    end = _frame_vector(res, v.to_frame, "r", 3, n, lab)
+    if end is None:
         raise VizError(f"{lab}: the result has no variable {v.to_frame}.r[0..2] for to_frame {v.to_frame!r}")
     start = np.broadcast_to(start, (n, 3))
-    d = np.stack(comps, axis=1) - start
+    d = end - start
     length = np.linalg.norm(d, axis=1)
     u = d / np.where(length > 1e-12, length, 1.0)[:, None]
     u[length <= 1e-12] = (0.0, 0.0, 1.0)

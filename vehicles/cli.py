@@ -14,6 +14,7 @@ Rig subcommands live in the ``RIG_COMMANDS`` registry: another module adds one w
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import sys
 from dataclasses import dataclass
@@ -35,6 +36,12 @@ def register_rig(name: str, add_arguments, run, help: str = ""):  # noqa: A002
     if name in RIG_COMMANDS:
         raise ValueError(f"metro rig '{name}' is already registered ({RIG_COMMANDS[name].help}); choose another name")
     RIG_COMMANDS[name] = RigCommand(add_arguments, run, help)
+
+
+def _write_text(path, text):
+    """A result table, written atomically (readers never see half a file)."""
+    from acausal.codegen import atomic_write
+    atomic_write(path, (text + "\n").encode())
 
 
 def _out_arg(p):
@@ -62,8 +69,7 @@ def _stiffness_run(args) -> int:
     table = format_stiffness_table(results)
     print(table)
     os.makedirs(args.out, exist_ok=True)
-    with open(os.path.join(args.out, "stiffness.txt"), "w") as fh:
-        fh.write(table + "\n")
+    _write_text(os.path.join(args.out, "stiffness.txt"), table)
     if not args.no_figures:
         paths = [rigs.plot_load_displacement(results, os.path.join(args.out, "load_displacement.png")),
                  rigs.plot_stiffness_displacement(os.path.join(args.out, "stiffness_displacement.png")),
@@ -100,8 +106,7 @@ def _sweep_run(args) -> int:
             lines.append(f"{1e3 * d:>6.1f} {p.freq:>8.3f} {p.K_dyn / 1e3:>13.2f} {p.loss_angle_deg:>17.2f}")
     text = "\n".join(lines)
     print(text)
-    with open(os.path.join(args.out, "sweep.txt"), "w") as fh:
-        fh.write(text + "\n")
+    _write_text(os.path.join(args.out, "sweep.txt"), text)
     path = rigs.plot_sweep(sweep, os.path.join(args.out, "dynamic_stiffness.png"), load=load)
     print(f"wrote {path}")
     return 0
@@ -128,16 +133,19 @@ def _levelling_run(args) -> int:
 
 # -- secondary suspension --------------------------------------------------------------------------
 def _secondary_args(p):
+    from .secondary import DEMO  # the demo's defaults live with the rig
     _out_arg(p)
     p.add_argument("--record", metavar="OUT.viser", help="write the 3-D recording (viser format) here")
     p.add_argument("--html", metavar="OUT.html", help="write a self-contained HTML player of the recording here")
     p.add_argument("--serve", action="store_true", help="play the run live in the browser (127.0.0.1)")
     p.add_argument("--port", type=int, default=None, help="port for --serve (default: a free one)")
-    p.add_argument("--t-end", type=float, default=20.0, help="simulated time [s] (default 20)")
-    p.add_argument("--roll", type=float, default=2.0, help="roll of bogie 1 [deg], a track twist (default 2)")
-    p.add_argument("--t-roll", type=float, default=8.0, help="start of the roll ramp [s] (default 8)")
-    p.add_argument("--fill", type=float, default=0.9,
-                   help="start pressure as a fraction of the levelled gauge pressure (default 0.9: starts low)")
+    p.add_argument("--t-end", type=float, default=DEMO["t_end"], help="simulated time [s] (default %(default)g)")
+    p.add_argument("--roll", type=float, default=math.degrees(DEMO["roll"]),
+                   help="roll of bogie 1 [deg], a track twist (default %(default)g)")
+    p.add_argument("--t-roll", type=float, default=DEMO["t_roll"],
+                   help="start of the roll ramp [s] (default %(default)g)")
+    p.add_argument("--fill", type=float, default=DEMO["fill"],
+                   help="start pressure as a fraction of the levelled gauge pressure (default %(default)g: starts low)")
     p.add_argument("--fps", type=float, default=30.0, help="frames per simulated second of the recording")
     p.add_argument("--backend", choices=("python", "numba"), default="python",
                    help="generated-code backend (numba: the 'fast' extra; its first run compiles for a "
@@ -147,7 +155,6 @@ def _secondary_args(p):
 
 
 def _secondary_run(args) -> int:
-    import math
     import time as _time
 
     from . import secondary
@@ -155,14 +162,10 @@ def _secondary_run(args) -> int:
         print(f"metro rig secondary: --t-end must be in (0, 600] s, got {args.t_end}", file=sys.stderr)
         return 2
     t0 = _time.perf_counter()
-    try:
-        cm = secondary.compiled_secondary_rig(args.backend)
-        t1 = _time.perf_counter()
-        res = secondary.run_secondary(t_end=args.t_end, fill=args.fill, roll=math.radians(args.roll),
-                                      t_roll=args.t_roll, T_roll=3.0, backend=args.backend, method=args.method)
-    except ImportError as exc:           # numba or scikit-sundae asked for but not installed
-        print(f"metro rig secondary: {exc}", file=sys.stderr)
-        return 2
+    cm = secondary.compiled_secondary_rig(args.backend)
+    t1 = _time.perf_counter()
+    res = secondary.demo_run(t_end=args.t_end, fill=args.fill, roll=math.radians(args.roll), t_roll=args.t_roll,
+                             backend=args.backend, method=args.method)
     t2 = _time.perf_counter()
     text = secondary.summary(res)
     print(text)
@@ -170,8 +173,7 @@ def _secondary_run(args) -> int:
           f"({args.t_end / (t2 - t1):.1f}x real time)")
     os.makedirs(args.out, exist_ok=True)
     res.to_csv(os.path.join(args.out, "secondary.csv"), names=secondary.SUMMARY_SIGNALS)
-    with open(os.path.join(args.out, "secondary.txt"), "w") as fh:
-        fh.write(text + "\n")
+    _write_text(os.path.join(args.out, "secondary.txt"), text)
     if args.record or args.html:
         secondary.write_recordings(res, cm, viser_path=args.record, html_path=args.html, fps=args.fps)
         for p in (args.record, args.html):
